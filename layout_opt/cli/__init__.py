@@ -1,0 +1,1 @@
+"""Command-line interface: ``layout-opt COMMAND ...`` (see :mod:`layout_opt.cli.main`)."""

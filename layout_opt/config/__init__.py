@@ -1,0 +1,1 @@
+"""Configuration files: layout and problem YAML, validated with file:key-path errors."""

@@ -1,0 +1,161 @@
+"""The layout file: a YAML contract that other tools and checks read and write.
+
+::
+
+    name: paper-spherical-12          # required, used in file names
+    size: 0.035                       # required: a [m], the normalising length
+    description: ...                  # optional free text
+    source: ...                       # optional: where the geometry comes from
+    status: documented                # optional: documented | reconstruction | guess | derived | optimised
+    units: [[A1, A2], [A3, A4]]       # optional: sensor names grouped into dual/triaxial units
+    meta: {...}                       # optional: anything else, carried along untouched
+    accelerometers:                   # required, one entry per single-axis accelerometer
+      - {name: A1, position: [0.035, 0, 0], axis: [0, 0, 1]}   # position [m], axis non-zero
+
+Axes are normalised on load. Every error is one line: file, key path, what was expected.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, field_validator, model_validator
+
+from ..errors import InputError
+from ..model.layout import Layout
+from .common import as_positive, as_vector3, read_yaml_mapping, validate_model
+
+__all__ = ["LayoutFile", "load_layout", "layout_from_mapping", "STATUSES"]
+
+STATUSES = ("documented", "reconstruction", "guess", "derived", "optimised")
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
+
+
+class AccelerometerEntry(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    name: str
+    position: Any
+    axis: Any
+
+    @field_validator("name", mode="before")
+    @classmethod
+    def _name(cls, v: Any) -> str:
+        if not isinstance(v, str) or not v.strip():
+            raise ValueError(f"expected a non-empty string, got {v!r}")
+        return v
+
+    @field_validator("position", mode="before")
+    @classmethod
+    def _position(cls, v: Any) -> list[float]:
+        return as_vector3(v)
+
+    @field_validator("axis", mode="before")
+    @classmethod
+    def _axis(cls, v: Any) -> list[float]:
+        return as_vector3(v, nonzero=True)
+
+
+class LayoutFile(BaseModel):
+    """Schema of a layout file (see the module docstring)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str
+    size: Any
+    accelerometers: list[AccelerometerEntry]
+    description: str | None = None
+    source: str | None = None
+    status: str | None = None
+    units: list[list[str]] | None = None
+    meta: dict[str, Any] | None = None
+
+    @field_validator("name", mode="before")
+    @classmethod
+    def _name(cls, v: Any) -> str:
+        if not isinstance(v, str) or not _NAME.match(v):
+            raise ValueError(
+                f"expected a file-name-safe string (letters, digits, '_', '.', '+', '-'), got {v!r}"
+            )
+        return v
+
+    @field_validator("size", mode="before")
+    @classmethod
+    def _size(cls, v: Any) -> float:
+        return as_positive(v, "the normalising length a in metres")
+
+    @field_validator("accelerometers", mode="before")
+    @classmethod
+    def _accels(cls, v: Any) -> Any:
+        if not isinstance(v, list) or not v:
+            raise ValueError(f"expected a non-empty list of accelerometers, got {v!r}")
+        return v
+
+    @field_validator("status")
+    @classmethod
+    def _status(cls, v: str | None) -> str | None:
+        if v is not None and v not in STATUSES:
+            raise ValueError(f"expected one of {', '.join(STATUSES)}, got {v!r}")
+        return v
+
+    @model_validator(mode="after")
+    def _names_unique_and_units(self) -> LayoutFile:
+        seen: dict[str, int] = {}
+        for i, acc in enumerate(self.accelerometers):
+            if acc.name in seen:
+                raise ValueError(
+                    f"accelerometers[{i}].name: duplicate name {acc.name!r} "
+                    f"(also accelerometers[{seen[acc.name]}])"
+                )
+            seen[acc.name] = i
+        if self.units is not None:
+            used: set[str] = set()
+            for k, group in enumerate(self.units):
+                for nm in group:
+                    if nm not in seen:
+                        raise ValueError(f"units[{k}]: unknown accelerometer {nm!r}")
+                    if nm in used:
+                        raise ValueError(f"units[{k}]: accelerometer {nm!r} is in two units")
+                    used.add(nm)
+        return self
+
+
+def layout_from_mapping(data: Any, *, file: str | None = None) -> Layout:
+    """Validate a layout-file mapping and build the :class:`Layout`."""
+    if not isinstance(data, dict):
+        raise InputError(f"expected a mapping, got a {type(data).__name__}", file=file, key="(top level)")
+    try:
+        spec = validate_model(LayoutFile, data, file=file)
+    except InputError as err:
+        # Cross-field errors carry their own key path at the front of the message.
+        if err.key == "(top level)" and ": " in err.message and err.message.split(": ")[0].startswith(
+            ("accelerometers[", "units[")
+        ):
+            key, msg = err.message.split(": ", 1)
+            raise InputError(msg, file=file, key=key) from None
+        raise
+    meta: dict[str, Any] = {}
+    for key in ("description", "source", "status"):
+        value = getattr(spec, key)
+        if value is not None:
+            meta[key] = value
+    if spec.units is not None:
+        meta["units"] = [list(g) for g in spec.units]
+    if spec.meta is not None:
+        meta["meta"] = dict(spec.meta)
+    return Layout(
+        name=spec.name,
+        size=spec.size,
+        positions=[a.position for a in spec.accelerometers],
+        axes=[a.axis for a in spec.accelerometers],
+        names=tuple(a.name for a in spec.accelerometers),
+        meta=meta,
+    )
+
+
+def load_layout(path: str | Path) -> Layout:
+    """Load and validate a layout file; :class:`~layout_opt.errors.InputError` on bad input."""
+    data = read_yaml_mapping(path, what="layout file")
+    return layout_from_mapping(data, file=str(path))

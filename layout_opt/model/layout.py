@@ -1,0 +1,130 @@
+"""The accelerometer layout: where each single-axis accelerometer sits and where it points.
+
+A :class:`Layout` is the one geometric object every other module consumes. It is immutable and
+validated at construction; axes are normalised to unit length.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+
+__all__ = ["Layout"]
+
+
+@dataclass(frozen=True, eq=False)
+class Layout:
+    """N single-axis accelerometers rigidly mounted on a body.
+
+    Parameters
+    ----------
+    name : str
+        Identifier, used in file names.
+    size : float
+        The normalising length a [m] (sphere radius, cube half-side, ...). The lever-arm columns of
+        the observation matrix are divided by it, which makes w'GDOP dimensionless.
+    positions : array_like, shape (N, 3)
+        Positions r_i [m] of the accelerometers in the body frame.
+    axes : array_like, shape (N, 3)
+        Sensitive axes u_i (any non-zero vectors; normalised here).
+    names : sequence of str, optional
+        Sensor names (default ``A1..AN``); must be unique.
+    meta : mapping, optional
+        Free metadata carried along (description, source, status, units, ...).
+    """
+
+    name: str
+    size: float
+    positions: np.ndarray
+    axes: np.ndarray
+    names: tuple[str, ...] = ()
+    meta: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+
+    def __post_init__(self) -> None:
+        pos = np.array(self.positions, dtype=float)
+        ax = np.array(self.axes, dtype=float)
+        if pos.ndim != 2 or pos.shape[1] != 3:
+            raise ValueError(f"positions must have shape (N, 3), got {pos.shape}")
+        if ax.shape != pos.shape:
+            raise ValueError(f"axes must have the shape of positions {pos.shape}, got {ax.shape}")
+        if pos.shape[0] == 0:
+            raise ValueError("a layout needs at least one accelerometer")
+        if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(ax))):
+            raise ValueError("positions and axes must be finite")
+        size = float(self.size)
+        if not (np.isfinite(size) and size > 0):
+            raise ValueError(f"size must be a positive length in metres, got {self.size!r}")
+        norms = np.linalg.norm(ax, axis=1)
+        if np.any(norms == 0):
+            raise ValueError(f"axis {int(np.argmin(norms))} is the zero vector")
+        ax = ax / norms[:, None]
+        names = tuple(self.names) if self.names else tuple(f"A{i + 1}" for i in range(pos.shape[0]))
+        if len(names) != pos.shape[0]:
+            raise ValueError(f"{len(names)} names for {pos.shape[0]} accelerometers")
+        if len(set(names)) != len(names):
+            dup = sorted({n for n in names if names.count(n) > 1})
+            raise ValueError(f"duplicate sensor names: {', '.join(dup)}")
+        pos.setflags(write=False)
+        ax.setflags(write=False)
+        object.__setattr__(self, "positions", pos)
+        object.__setattr__(self, "axes", ax)
+        object.__setattr__(self, "size", size)
+        object.__setattr__(self, "names", names)
+        object.__setattr__(self, "meta", MappingProxyType(dict(self.meta)))
+
+    @property
+    def n(self) -> int:
+        """Number of single-axis accelerometers N."""
+        return int(self.positions.shape[0])
+
+    @property
+    def bounding_radius(self) -> float:
+        """Largest lever arm max_i |r_i| [m]."""
+        return float(np.max(np.linalg.norm(self.positions, axis=1)))
+
+    def replace(self, **changes: Any) -> Layout:
+        """Return a copy with some fields changed (validated again)."""
+        fields = {
+            "name": self.name,
+            "size": self.size,
+            "positions": self.positions,
+            "axes": self.axes,
+            "names": self.names,
+            "meta": dict(self.meta),
+        }
+        fields.update(changes)
+        return Layout(**fields)
+
+    def transformed(self, rotation: np.ndarray) -> Layout:
+        """The layout with positions and axes both mapped by the 3x3 orthogonal matrix ``rotation``."""
+        q = np.asarray(rotation, dtype=float)
+        return self.replace(positions=self.positions @ q.T, axes=self.axes @ q.T)
+
+    def to_mapping(self) -> dict[str, Any]:
+        """The layout as a layout-file mapping (see :mod:`layout_opt.config.layout_file`)."""
+        out: dict[str, Any] = {"name": self.name}
+        for key in ("description", "source", "status"):
+            if key in self.meta:
+                out[key] = self.meta[key]
+        out["size"] = self.size
+        for key, value in self.meta.items():
+            if key not in out and key not in ("description", "source", "status"):
+                out[key] = value
+        out["accelerometers"] = [
+            {
+                "name": nm,
+                "position": [_clean(x) for x in p],
+                "axis": [_clean(x) for x in u],
+            }
+            for nm, p, u in zip(self.names, self.positions, self.axes, strict=True)
+        ]
+        return out
+
+
+def _clean(x: float) -> float:
+    """A float for files: exact zeros without sign, 15 significant digits."""
+    v = float(f"{float(x):.15g}")
+    return 0.0 if v == 0 else v

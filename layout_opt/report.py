@@ -1,0 +1,155 @@
+"""Plain-data reports of evaluations (the JSON vocabulary of ``evaluate --json``), and text tables.
+
+Pure: builds dicts and strings, writes nothing.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from .model import MODELS, Evaluation, ModelReport, decoder, lower_bounds, noise_sigma
+
+__all__ = ["evaluation_dict", "model_dict", "evaluation_table", "fmt"]
+
+
+def _num(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def model_dict(rep: ModelReport) -> dict[str, Any]:
+    """One model's entry of ``evaluate --json`` ``models``."""
+    ok = rep.indices
+    return {
+        "p_gdop": _num(ok.p_gdop),
+        "w_gdop": _num(ok.w_gdop),
+        "gdop": _num(ok.gdop),
+        "p_gain": _num(rep.p_gain),
+        "w_gain": _num(rep.w_gain),
+        "rank": rep.rank,
+        "redundancy": rep.redundancy,
+        "valid": rep.valid,
+        "reason": rep.reason,
+        "unknowns": list(rep.unknowns),
+        "identifiable": dict(zip(rep.unknowns, rep.identifiable, strict=True)),
+        "motion_identifiable": rep.motion_identifiable,
+        "misspecification": rep.misspecification,
+        "nuisance": {
+            "rank": rep.nuisance_rank,
+            "singular_values": list(rep.nuisance_singular_values),
+            "condition": _num(rep.nuisance_condition),
+        },
+    }
+
+
+def evaluation_dict(
+    ev: Evaluation,
+    *,
+    model: str | None = None,
+    noise_density: float | None = None,
+    bandwidth: float | None = None,
+) -> dict[str, Any]:
+    """The whole ``evaluate --json`` object.
+
+    ``model`` adds the decoder of that model (physical units, rows in ``unknowns`` order);
+    ``noise_density`` [ug/sqrt(Hz)] with ``bandwidth`` [Hz] adds each model's 1-sigma output noise.
+    """
+    lay = ev.layout
+    rho = lay.bounding_radius / lay.size
+    bound = lower_bounds(lay.n, radius_ratio=max(rho, 1e-300))
+    out: dict[str, Any] = {
+        "name": lay.name,
+        "n": lay.n,
+        "size": lay.size,
+        "bounding_radius": lay.bounding_radius,
+        "source": lay.meta.get("source"),
+        "status": lay.meta.get("status"),
+        "p_gdop": _num(ev.paper.p_gdop),
+        "w_gdop": _num(ev.paper.w_gdop),
+        "gdop": _num(ev.paper.gdop),
+        "reason": ev.paper.reason,
+        "bounds": {
+            "radius_ratio": rho,
+            "p_gdop": _num(bound.p_gdop),
+            "w_gdop": _num(bound.w_gdop),
+            "gdop": _num(bound.gdop),
+        },
+        "rank_rtol": ev.rtol,
+        "models": {name: model_dict(rep) for name, rep in ev.models.items()},
+    }
+    if noise_density is not None and bandwidth is not None:
+        out["noise"] = {
+            "density_ug_per_sqrt_hz": noise_density,
+            "bandwidth_hz": bandwidth,
+            "models": {
+                name: {k: _num(v) for k, v in noise_sigma(
+                    rep, size=lay.size, density_ug=noise_density, bandwidth_hz=bandwidth).items()}
+                for name, rep in ev.models.items()
+            },
+        }
+    if model is not None:
+        out["model"] = model
+        out["unknowns"] = list(MODELS[model].unknowns)
+        out["decoder"] = decoder(lay, model, rtol=ev.rtol).tolist()
+        out["sensors"] = list(lay.names)
+    return out
+
+
+def fmt(x: float | None, digits: int = 4) -> str:
+    """A number for tables: fixed digits, 'inf' for non-finite."""
+    if x is None or not math.isfinite(x):
+        return "inf"
+    return f"{x:.{digits}f}"
+
+
+def evaluation_table(ev: Evaluation, *, noise: dict | None = None) -> str:
+    """Readable text report of an evaluation."""
+    lay = ev.layout
+    lines = [
+        f"layout {lay.name}: N = {lay.n}, a = {lay.size:g} m, bounding radius {lay.bounding_radius:g} m"
+        + (f"  [{lay.meta['status']}]" if lay.meta.get("status") else ""),
+    ]
+    if lay.meta.get("source"):
+        lines.append(f"source: {lay.meta['source']}")
+    b = lower_bounds(lay.n, radius_ratio=max(lay.bounding_radius / lay.size, 1e-300))
+    lines.append(
+        f"paper's 6-column indices (Eq. 14-18, w' normalised by a):  p''GDOP {fmt(ev.paper.p_gdop)}   "
+        f"w'GDOP {fmt(ev.paper.w_gdop)}   GDOP {fmt(ev.paper.gdop)}"
+    )
+    lines.append(
+        f"lower bounds for |r| <= {lay.bounding_radius / lay.size:.4g} a:           p''GDOP {fmt(b.p_gdop)}   "
+        f"w'GDOP {fmt(b.w_gdop)}   GDOP {fmt(b.gdop)}"
+    )
+    if ev.paper.reason:
+        lines.append(f"  note: {ev.paper.reason}")
+    lines.append("")
+    head = f"{'model':>5} {'valid':>5} {'rank':>4} {'redund':>6} {'p_gdop':>8} {'w_gdop':>8} {'gdop':>8}" \
+           f" {'p_gain':>8} {'w_gain':>8} {'nuis.rank':>9} {'nuis.cond':>9}"
+    lines.append("effective (model-aware) indices; p_gain/w_gain: per-output noise gain of the joint decoder")
+    lines.append(head)
+    for name, rep in ev.models.items():
+        ind = rep.indices
+        lines.append(
+            f"{name:>5} {'yes' if rep.valid else 'NO':>5} {rep.rank:>4} {rep.redundancy:>6} "
+            f"{fmt(ind.p_gdop):>8} {fmt(ind.w_gdop):>8} {fmt(ind.gdop):>8} {fmt(rep.p_gain):>8} "
+            f"{fmt(rep.w_gain):>8} {rep.nuisance_rank:>9} {fmt(rep.nuisance_condition, 2):>9}"
+        )
+    notes = [(name, rep.reason) for name, rep in ev.models.items() if rep.reason]
+    if notes:
+        lines.append("")
+        for name, reason in notes:
+            lines.append(f"model {name}: {reason}")
+    if noise:
+        lines.append("")
+        lines.append(
+            f"noise {noise['density_ug_per_sqrt_hz']:g} ug/sqrt(Hz) over {noise['bandwidth_hz']:g} Hz "
+            f"(reading sigma {next(iter(noise['models'].values()))['reading_sigma']:.3g} m/s^2):"
+        )
+        for name, nz in noise["models"].items():
+            p = nz["p_sigma"]
+            w = nz["w_sigma"]
+            lines.append(
+                f"  model {name:>2}: p'' {('%.3g m/s^2' % p) if p is not None else 'not resolvable':>16}"
+                f"   w' {('%.3g rad/s^2' % w) if w is not None else 'not resolvable':>18}"
+            )
+    return "\n".join(lines)

@@ -1,0 +1,20 @@
+# Copied from shared/reference/layouts/ (project reference set); free-text values quoted so the file is valid YAML.
+name: wang-tetra-triads-12
+description: Four triaxial accelerometers on a regular tetrahedron; a is the full cube side
+source: "seed paper Table II row [20]; NOT the documented geometry: one of three layouts that reproduce the row"
+status: guess
+size: 0.035   # a [m]: the normalising length of w'GDOP
+# indices (6-column, as in the paper's Table II): p''GDOP 0.8660, w'GDOP 1.2247, GDOP 1.5000
+accelerometers:
+  - {name: T1x, position: [0.0175, 0.0175, 0.0175], axis: [1, 0, 0]}
+  - {name: T1y, position: [0.0175, 0.0175, 0.0175], axis: [0, 1, 0]}
+  - {name: T1z, position: [0.0175, 0.0175, 0.0175], axis: [0, 0, 1]}
+  - {name: T2x, position: [0.0175, -0.0175, -0.0175], axis: [1, 0, 0]}
+  - {name: T2y, position: [0.0175, -0.0175, -0.0175], axis: [0, 1, 0]}
+  - {name: T2z, position: [0.0175, -0.0175, -0.0175], axis: [0, 0, 1]}
+  - {name: T3x, position: [-0.0175, 0.0175, -0.0175], axis: [1, 0, 0]}
+  - {name: T3y, position: [-0.0175, 0.0175, -0.0175], axis: [0, 1, 0]}
+  - {name: T3z, position: [-0.0175, 0.0175, -0.0175], axis: [0, 0, 1]}
+  - {name: T4x, position: [-0.0175, -0.0175, 0.0175], axis: [1, 0, 0]}
+  - {name: T4y, position: [-0.0175, -0.0175, 0.0175], axis: [0, 1, 0]}
+  - {name: T4z, position: [-0.0175, -0.0175, 0.0175], axis: [0, 0, 1]}
