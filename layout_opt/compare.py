@@ -161,7 +161,8 @@ def compare_layouts(a: Layout, b: Layout, *, positions_only: bool = False, tol: 
     positions_only : bool
         Compare only the sets of distinct mounting points (axes and multiplicities ignored).
     tol : float
-        Largest dimensionless RMS residual (see the module docstring) still called equivalent.
+        Largest dimensionless RMS residual (see the module docstring) still called equivalent; also
+        the distance (positions / size) below which sensors share a mounting point.
 
     Returns
     -------
