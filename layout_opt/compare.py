@@ -71,7 +71,8 @@ class Alignment:
     rotation : ndarray, shape (3, 3), or None
         Orthogonal Q with ``Q @ p_A / a_A ~ p_B / a_B`` (``None`` when no alignment exists).
     proper : bool
-        ``det Q = +1`` (a rotation) rather than -1 (a rotation times a reflection).
+        ``det Q = +1`` (a rotation) rather than -1 (a rotation times a reflection); ``True`` when
+        ``rotation`` is ``None``.
     permutation : list of int
         Full comparison: ``permutation[i]`` is the index of the sensor of B matched to sensor i of A.
         Positions-only: the index into ``points_b`` of the point matched to ``points_a[i]``.
