@@ -8,6 +8,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+
 from .model import MODELS, Evaluation, ModelReport, decoder, lower_bounds, noise_sigma
 
 __all__ = ["evaluation_dict", "model_dict", "evaluation_table", "fmt"]
@@ -90,7 +92,10 @@ def evaluation_dict(
     if model is not None:
         out["model"] = model
         out["unknowns"] = list(MODELS[model].unknowns)
-        out["decoder"] = decoder(lay, model, rtol=ev.rtol).tolist()
+        dec = decoder(lay, model, rtol=ev.rtol)
+        # round-off of the pseudo-inverse (~1e-17) shown as exact zeros
+        dec[np.abs(dec) < 1e-13 * max(np.max(np.abs(dec)), 1e-300)] = 0.0
+        out["decoder"] = dec.tolist()
         out["sensors"] = list(lay.names)
     return out
 
@@ -148,8 +153,7 @@ def evaluation_table(ev: Evaluation, *, noise: dict | None = None) -> str:
         for name, nz in noise["models"].items():
             p = nz["p_sigma"]
             w = nz["w_sigma"]
-            lines.append(
-                f"  model {name:>2}: p'' {('%.3g m/s^2' % p) if p is not None else 'not resolvable':>16}"
-                f"   w' {('%.3g rad/s^2' % w) if w is not None else 'not resolvable':>18}"
-            )
+            ptxt = f"{p:.3g} m/s^2" if p is not None else "not resolvable"
+            wtxt = f"{w:.3g} rad/s^2" if w is not None else "not resolvable"
+            lines.append(f"  model {name:>2}: p'' {ptxt:>16}   w' {wtxt:>18}")
     return "\n".join(lines)

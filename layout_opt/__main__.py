@@ -1,0 +1,7 @@
+"""``python -m layout_opt`` = the ``layout-opt`` command."""
+
+import sys
+
+from .cli.main import main
+
+sys.exit(main())
