@@ -210,10 +210,7 @@ def evaluate_model(layout: Layout, model: str, *, rtol: float = DEFAULT_RTOL) ->
     reasons = []
     if not valid:
         what = "squared-rate coefficients" if spec.name == "9" else "u_i.r_i"
-        reasons.append(
-            f"model {spec.name} is misspecified: {what} up to {mis:.3g} (x a) are not zero, "
-            f"so the model's assumption ({spec.assumption}) fails"
-        )
+        reasons.append(f"misspecified: {what} up to {mis:.3g} a are non-zero, but the model assumes {spec.assumption}")
     lost = [nm for nm, ok in zip(spec.unknowns, identifiable, strict=True) if not ok]
     if lost:
         reasons.append("not identifiable: " + ", ".join(lost))
