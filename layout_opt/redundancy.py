@@ -77,6 +77,10 @@ __all__ = [
     "simulate_fdi",
     "remove_sensors",
     "pair_indices",
+    "default_model",
+    "report_dict",
+    "report_text",
+    "SOLVABLE_DEFINITION",
     "worst_single_failure_gdop_function",
     "isolability_function",
     "single_failure_gdop",
@@ -902,3 +906,199 @@ def single_failure_gdop(layout: Layout, model: str, *, rtol: float = DEFAULT_RTO
     removed = np.arange(n)[:, None]
     _, g = _batch_eval(h, _kept_rows(n, removed), rtol)
     return g
+
+
+# ----------------------------------------------------------------------------------------------------
+# Plain-data reports (the vocabulary of ``layout-opt redundancy --json``) and text tables
+# ----------------------------------------------------------------------------------------------------
+
+SOLVABLE_DEFINITION = (
+    "a failure pattern is solvable when every unknown that the model identifies with all sensors stays "
+    "identifiable from the remaining readings (full column rank of the reduced H when H has full column "
+    "rank); motion_solvable: (f, alpha) stay identifiable"
+)
+
+
+def default_model(layout: Layout, *, rtol: float = DEFAULT_RTOL) -> str:
+    """The first of models 9, 11, 12 that is valid for ``layout`` and identifies (f, alpha)."""
+    for name in ("9", "11", "12"):
+        rep = evaluate_model(layout, name, rtol=rtol)
+        if rep.valid and rep.motion_identifiable:
+            return name
+    return "12"
+
+
+def _num(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def _rounded(x: float, digits: int = 12) -> float | None:
+    """Finite floats rounded to ``digits`` significant digits (stable committed files), else None."""
+    if not math.isfinite(x):
+        return None
+    return float(f"{x:.{digits}g}")
+
+
+def parity_dict(par: ParityAnalysis) -> dict:
+    """Parity-space part of the JSON report."""
+    return {
+        "model": par.model,
+        "model_valid": par.model_valid,
+        "rank": par.rank,
+        "parity_dim": par.dim,
+        "sensors": list(par.names),
+        "parity_norms": [_rounded(x) for x in par.norms],
+        "detectable": list(par.detectable),
+        "undetectable": [par.names[i] for i in par.undetectable],
+        "isolable": par.isolable,
+        "indistinguishable_groups": par.group_names(),
+        "min_parity_angle_deg": _rounded(par.min_angle_deg, 9),
+        "detect_tol": par.detect_tol,
+        "isolate_tol": par.isolate_tol,
+    }
+
+
+def failures_dict(fa: FailureAnalysis) -> dict:
+    """Failure-combinatorics part of the JSON report."""
+    return {
+        "gdop": _rounded(fa.gdop),
+        "tolerates": fa.tolerates,
+        "solvable_definition": SOLVABLE_DEFINITION,
+        "max_patterns": fa.max_patterns,
+        "failures": [
+            {
+                "k": c.k,
+                "total": c.total,
+                "evaluated": c.evaluated,
+                "exact": c.exact,
+                "solvable": c.solvable,
+                "motion_solvable": c.motion_solvable,
+                "worst_gdop": _rounded(c.worst_gdop),
+                "mean_gdop": _rounded(c.mean_gdop),
+                "worst_pattern": [fa.names[i] for i in c.worst_pattern],
+            }
+            for c in fa.counts
+        ],
+    }
+
+
+def fdi_dict(sim: FaultSimulation, names: tuple[str, ...]) -> dict:
+    """One fault kind's simulation results (per-sensor lists in sensor order, plus means)."""
+
+    def lst(x: np.ndarray) -> list:
+        return [_rounded(float(v), 6) for v in x]
+
+    def mean(x: np.ndarray) -> float | None:
+        x = np.asarray(x, dtype=float)
+        return _rounded(float(np.nanmean(x)), 6) if np.any(np.isfinite(x)) else None
+
+    per = {
+        "detection_rate": sim.detection_rate,
+        "detection_expected": sim.detection_expected,
+        "isolation_rate": sim.isolation_rate,
+        "group_isolation_rate": sim.group_isolation_rate,
+        "first_alarm_delay": sim.first_alarm_delay,
+        "error_f_healthy": sim.error_f_healthy,
+        "error_f_faulty": sim.error_f_faulty,
+        "error_f_reconfigured": sim.error_f_reconfigured,
+        "error_a_healthy": sim.error_a_healthy,
+        "error_a_faulty": sim.error_a_faulty,
+        "error_a_reconfigured": sim.error_a_reconfigured,
+    }
+    return {
+        "kind": sim.kind,
+        "model": sim.model,
+        "model_valid": sim.model_valid,
+        "fault": sim.fault,
+        "sigma": sim.sigma,
+        "false_alarm": sim.false_alarm,
+        "threshold": _rounded(sim.threshold),
+        "dof": sim.dof,
+        "trials": sim.trials,
+        "samples": sim.samples,
+        "seed": sim.seed,
+        "false_alarm_rate": _rounded(sim.false_alarm_rate, 6),
+        "sensors": list(names),
+        "mean": {k: mean(v) for k, v in per.items()},
+        "per_sensor": {k: lst(v) for k, v in per.items()},
+    }
+
+
+def report_dict(layout: Layout, par: ParityAnalysis, fa: FailureAnalysis,
+                fdi: dict[str, FaultSimulation] | None = None) -> dict:
+    """The whole ``layout-opt redundancy --json`` object."""
+    out = {
+        "name": layout.name,
+        "n": layout.n,
+        "size": layout.size,
+        "source": layout.meta.get("source"),
+        "status": layout.meta.get("status"),
+        **parity_dict(par),
+        **failures_dict(fa),
+    }
+    if fdi:
+        out["fdi"] = {k: fdi_dict(s, layout.names) for k, s in fdi.items()}
+    return out
+
+
+def _fmt(x, spec: str = ".4g") -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, float) and not math.isfinite(x):
+        return "inf" if x > 0 else "-"
+    return format(x, spec)
+
+
+def report_text(data: dict) -> str:
+    """A readable table of :func:`report_dict`'s output."""
+    lines = [f"{data['name']}: N = {data['n']}, size a = {data['size']} m, "
+             f"status: {data.get('status') or '-'} (source: {data.get('source') or '-'})"]
+    valid = "" if data["model_valid"] else (
+        "  [the model's assumption FAILS for this layout: these results describe a misspecified model]")
+    lines.append(f"model {data['model']}: rank {data['rank']}, "
+                 f"parity-space dimension {data['parity_dim']}{valid}")
+    groups = {s: gi for gi, g in enumerate(data["indistinguishable_groups"], 1) for s in g}
+    lines.append("")
+    lines.append(f"{'sensor':>8} {'|v_i|':>8} {'detectable':>11} {'group':>6}")
+    for s, nv, d in zip(data["sensors"], data["parity_norms"], data["detectable"], strict=True):
+        lines.append(f"{s:>8} {_fmt(nv, '.4f'):>8} {('yes' if d else 'NO'):>11} {groups.get(s, '-')!s:>6}")
+    lines.append("")
+    all_det = all(data["detectable"])
+    lines.append(f"every single fault detectable: {'yes' if all_det else 'no'}"
+                 + ("" if all_det else f" (undetectable: {', '.join(data['undetectable'])})"))
+    lines.append(f"every single fault isolable:   {'yes' if data['isolable'] else 'no'}"
+                 f" (smallest angle between parity vectors {_fmt(data['min_parity_angle_deg'], '.3f')} deg)")
+    for gi, g in enumerate(data["indistinguishable_groups"], 1):
+        lines.append(f"  group {gi}: faults in {', '.join(g)} cannot be told apart")
+    lines.append("")
+    lines.append(f"failures (GDOP with all sensors {_fmt(data['gdop'], '.4f')}; tolerates any "
+                 f"{data['tolerates']} failure(s))")
+    lines.append(f"{'k':>3} {'solvable':>9} {'of C(N,k)':>10} {'motion ok':>10} {'worst GDOP':>11} "
+                 f"{'mean GDOP':>10}  worst pattern")
+    for c in data["failures"]:
+        samp = "" if c["exact"] else f" (sampled {c['evaluated']})"
+        lines.append(f"{c['k']:>3} {c['solvable']:>9} {c['total']:>10} {c['motion_solvable']:>10} "
+                     f"{_fmt(c['worst_gdop'], '.4f'):>11} {_fmt(c['mean_gdop'], '.4f'):>10}  "
+                     f"{','.join(c['worst_pattern']) or '-'}{samp}")
+    lines.append("solvable: " + data["solvable_definition"])
+    for kind, f in (data.get("fdi") or {}).items():
+        lines += [""] + _fdi_lines(kind, f)
+    return "\n".join(lines)
+
+
+def _fdi_lines(kind: str, f: dict) -> list[str]:
+    m = {k: _fmt(v, ".3g") for k, v in f["mean"].items()}
+    return [
+        f"FDI simulation, {kind} faults of {f['fault']:.3g} m/s^2 ({f['fault'] / f['sigma']:.3g} sigma, "
+        f"sigma = {f['sigma']:.3g} m/s^2), {f['trials']} runs x {f['samples']} samples per faulty sensor, "
+        f"seed {f['seed']}",
+        f"  chi2({f['dof']}) threshold {_fmt(f['threshold'], '.4g')} for P_FA = {f['false_alarm']:g}; "
+        f"measured false-alarm rate {_fmt(f['false_alarm_rate'], '.4g')}",
+        f"  mean over sensors: detection rate {m['detection_rate']} (analytic {m['detection_expected']}), "
+        f"correct isolation {m['isolation_rate']}, to the right group {m['group_isolation_rate']}, "
+        f"first alarm after {m['first_alarm_delay']} samples",
+        f"  RMS |f error| [m/s^2]:       healthy {m['error_f_healthy']}, faulty {m['error_f_faulty']}, "
+        f"after reconfiguration {m['error_f_reconfigured']}",
+        f"  RMS |alpha error| [rad/s^2]: healthy {m['error_a_healthy']}, faulty {m['error_a_faulty']}, "
+        f"after reconfiguration {m['error_a_reconfigured']}",
+    ]
