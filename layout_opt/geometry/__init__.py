@@ -1,0 +1,19 @@
+"""Mounts, parameterisations theta -> layout and sensor units (pure numerics, no I/O)."""
+
+from .faces import FACE_POINTS, FacePattern, face_patterns, octahedral_group, pattern_floor
+from .sphere import BOX, SphereParameterisation
+from .units import ALLOWED_AXES, AXIS_KINDS, UNIT_SIZES, check_units
+
+__all__ = [
+    "ALLOWED_AXES",
+    "AXIS_KINDS",
+    "BOX",
+    "FACE_POINTS",
+    "FacePattern",
+    "SphereParameterisation",
+    "UNIT_SIZES",
+    "check_units",
+    "face_patterns",
+    "octahedral_group",
+    "pattern_floor",
+]

@@ -1,0 +1,134 @@
+"""Multi-start: seeded starts on the parameter manifold, run inline or in a process pool.
+
+Start k's seed is ``SeedSequence(seed).spawn(starts)[k].generate_state(1)[0]``: it depends on (seed,
+k) alone, and every start is a deterministic computation from it, so the results do not depend on
+the number of workers or on the order in which starts finish. Workers ignore SIGINT; the parent
+catches Ctrl-C, terminates the pool and keeps the finished starts.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import multiprocessing
+import signal
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from ..model import evaluate_model
+from ..symbolic import compile_problem
+from .results import StartResult
+from .solvers import FEAS_TOL, get_solver
+
+__all__ = ["start_seeds", "run_start", "run_starts", "piece_point"]
+
+
+def start_seeds(seed: int, starts: int) -> list[int]:
+    """The per-start seeds (uint32) of a run."""
+    return [int(s.generate_state(1)[0]) for s in np.random.SeedSequence(int(seed)).spawn(int(starts))]
+
+
+@functools.lru_cache(maxsize=16)
+def _pieces(problem):
+    return problem.subproblems()
+
+
+def piece_point(problem, piece, theta: np.ndarray) -> dict:
+    """Objective (traces), Riemannian gradient norm, constraint values and numpy-evaluated indices."""
+    compiled = compile_problem(piece.param, piece.model, problem.objective, problem.constraints)
+    th = piece.param.normalise(np.asarray(theta, dtype=float))
+    fun, grad = compiled.value_grad(th)
+    cons, _ = compiled.constraints(th)
+    layout = piece.param.layout(th)
+    rep = evaluate_model(layout, problem.model)  # independent numpy evaluation of the reported indices
+    ind = {"p_gdop": rep.indices.p_gdop, "w_gdop": rep.indices.w_gdop, "gdop": rep.indices.gdop}
+    return {
+        "theta": th,
+        "traces_objective": fun,
+        "grad_norm": float(np.linalg.norm(grad)) if np.all(np.isfinite(grad)) else math.inf,
+        "max_violation": float(np.max(cons)) if cons.size else 0.0,
+        "indices": ind,
+        "objective": problem.value_of(ind),
+        "layout": layout,
+    }
+
+
+def run_start(problem, solver: str, options: dict, seed: int, index: int) -> StartResult:
+    """Solve every piece of ``problem`` from start ``seed`` (branch and bound over model-9 patterns)."""
+    info = get_solver(solver)
+    rng = np.random.default_rng(seed)
+    t0 = time.perf_counter()
+    best = None
+    best_f = math.inf
+    solved = pruned = iters = evals = 0
+    for piece in _pieces(problem):
+        if piece.floor >= best_f - 1e-12:
+            pruned += 1  # its exact floor already reaches the best value: cannot do better
+            continue
+        compiled = compile_problem(piece.param, piece.model, problem.objective, problem.constraints)
+        x0 = piece.param.random(rng)
+        lb, ub = piece.param.bounds()
+        res = info.solve(compiled, x0, lb, ub, options=options, seed=seed)
+        solved += 1
+        iters += res.iterations
+        evals += res.evaluations
+        pt = piece_point(problem, piece, np.clip(np.asarray(res.x), lb, ub))
+        status, message = res.status, res.message
+        if pt["max_violation"] > FEAS_TOL and status != "infeasible":
+            status = "infeasible"
+            message += f"; the end point violates a constraint by {pt['max_violation']:.3g} (in index^2)"
+        feasible = pt["max_violation"] <= FEAS_TOL
+        f = pt["traces_objective"] if feasible and math.isfinite(pt["objective"]) else math.inf
+        if best is None or f < best_f:
+            best, best_f = (piece, pt, status, message), f
+    piece, pt, status, message = best
+    return StartResult(
+        index=index, seed=seed, status=status, message=message,
+        objective=pt["objective"] if pt["max_violation"] <= FEAS_TOL else math.inf,
+        indices=pt["indices"], piece=piece.label, theta=tuple(float(v) for v in pt["theta"]),
+        grad_norm=pt["grad_norm"], max_violation=pt["max_violation"], pieces_solved=solved,
+        pieces_pruned=pruned, iterations=iters, evaluations=evals, time_s=time.perf_counter() - t0,
+    )
+
+
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _worker(job):
+    problem, solver, options, seed, index = job
+    return run_start(problem, solver, options, seed, index)
+
+
+def run_starts(problem, solver: str, options: dict, seeds: list[int], *, workers: int = 1,
+               progress: Callable[[int, int, StartResult], None] | None = None,
+               ) -> tuple[list[StartResult], bool]:
+    """All starts; returns (finished results sorted by index, interrupted?)."""
+    jobs = [(problem, solver, options, s, k) for k, s in enumerate(seeds)]
+    done: list[StartResult] = []
+    interrupted = False
+    if workers <= 1 or len(jobs) <= 1:
+        try:
+            for job in jobs:
+                done.append(_worker(job))
+                if progress:
+                    progress(len(done), len(jobs), done[-1])
+        except KeyboardInterrupt:
+            interrupted = True
+    else:
+        ctx = multiprocessing.get_context("fork")
+        pool = ctx.Pool(min(workers, len(jobs)), initializer=_ignore_sigint)
+        try:
+            for res in pool.imap_unordered(_worker, jobs):
+                done.append(res)
+                if progress:
+                    progress(len(done), len(jobs), res)
+            pool.close()
+        except KeyboardInterrupt:
+            interrupted = True
+            pool.terminate()
+        finally:
+            pool.join()
+    return sorted(done, key=lambda r: r.index), interrupted

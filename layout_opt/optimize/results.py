@@ -1,0 +1,131 @@
+"""Frozen result records with a fixed status vocabulary."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = ["STATUSES", "LocalResult", "StartResult", "OptimizeResult"]
+
+# converged      : the solver reports convergence (KKT to its tolerance)
+# max_iterations : an iteration / evaluation / time budget ran out
+# infeasible     : the solver reports infeasibility, or the final point violates a constraint
+# solver_error   : anything else the solver reports (its own message is kept)
+STATUSES = ("converged", "max_iterations", "infeasible", "solver_error")
+
+
+@dataclass(frozen=True)
+class LocalResult:
+    """One local solve from one start point (what every adapter returns)."""
+
+    x: tuple[float, ...]
+    fun: float
+    status: str
+    message: str
+    iterations: int
+    evaluations: int
+    time_s: float
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise ValueError(f"unknown status {self.status!r}; expected one of {', '.join(STATUSES)}")
+
+
+@dataclass(frozen=True)
+class StartResult:
+    """One multi-start member.
+
+    Attributes
+    ----------
+    index : int
+        Position in the start sequence.
+    seed : int
+        The start's own seed: ``SeedSequence(seed).spawn(starts)[index].generate_state(1)[0]``; the
+        start point is ``default_rng(seed)`` drawn on the manifold, NLopt's ``srand`` gets it too.
+    status, message : str
+        Of the solve that produced the start's best piece.
+    objective : float
+        The reported value (index, or weighted sum of squares), ``inf`` if none.
+    indices : dict
+        Effective p_gdop, w_gdop, gdop at the end point.
+    piece : str
+        Which smooth piece (``sphere``, or a model-9 face pattern) the best value came from.
+    theta : tuple of float
+        Normalised end point in that piece's parameterisation.
+    grad_norm : float
+        Riemannian gradient norm of the objective (traces) at the end point.
+    max_violation : float
+        Largest constraint value c(theta) (<= 0 feasible; 0 without constraints).
+    pieces_solved, pieces_pruned : int
+        Model 9: face patterns solved and pruned by their exact floors.
+    iterations, evaluations : int
+    time_s : float
+    """
+
+    index: int
+    seed: int
+    status: str
+    message: str
+    objective: float
+    indices: dict[str, float]
+    piece: str
+    theta: tuple[float, ...]
+    grad_norm: float
+    max_violation: float
+    pieces_solved: int
+    pieces_pruned: int
+    iterations: int
+    evaluations: int
+    time_s: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "index": self.index,
+            "seed": self.seed,
+            "status": self.status,
+            "message": self.message,
+            "objective": self.objective,
+            "indices": dict(self.indices),
+            "piece": self.piece,
+            "grad_norm": self.grad_norm,
+            "max_violation": self.max_violation,
+            "pieces_solved": self.pieces_solved,
+            "pieces_pruned": self.pieces_pruned,
+            "iterations": self.iterations,
+            "evaluations": self.evaluations,
+            "time_s": self.time_s,
+        }
+
+
+@dataclass(frozen=True)
+class OptimizeResult:
+    """The outcome of :func:`layout_opt.optimize.optimize`; keeps a back-reference to its problem.
+
+    ``best`` is None when no start produced a finite feasible value. ``certified`` is True when the
+    best value is within ``problem.certify_tol`` of the closed-form ``bound`` (a global optimum);
+    ``gap`` is best - bound otherwise. ``partial`` marks an interrupted run (finished starts only).
+    """
+
+    problem: Any
+    solver: str
+    options: dict[str, Any]
+    seed: int
+    n_starts: int
+    starts: tuple[StartResult, ...]
+    best: StartResult | None
+    best_layout: Any
+    bound: float | None
+    certified: bool
+    gap: float | None
+    partial: bool
+    workers: int
+    time_s: float
+    versions: dict[str, str]
+    notes: tuple[str, ...] = field(default=())
+
+    @property
+    def success_count(self) -> int:
+        """Starts whose value reaches the bound within the problem's tolerance."""
+        if self.bound is None:
+            return 0
+        return sum(1 for s in self.starts if s.objective - self.bound <= self.problem.certify_tol)

@@ -1,0 +1,175 @@
+"""The index functions, written once in CasADi SX, with exact gradients and Hessians.
+
+From X = r / a (N x 3) and U (N x 3)::
+
+    J = [U, X x U]                           (N x 6, the paper's Eq. 15/18, dimensionless)
+    Q = nuisance columns of the model / a   (model 9: u_j x_k + u_k x_j for jk = xy, xz, yz;
+                                             model 11: + u_j x_j - u.x for j = x, y; model 12: + z)
+    S = J^T J - J^T Q (Q^T Q)^-1 Q^T J       (Schur complement of Q^T Q in H^T H = J^T (I - P_Q) J)
+
+and the squared effective indices (traces; :mod:`layout_opt.model.indices` for the definitions)::
+
+    p_gdop^2 = tr (S_11)^-1,   w_gdop^2 = tr (S_22)^-1,   gdop^2 = tr S^-1
+
+with S_11, S_22 the 3 x 3 diagonal blocks. The objective is a weighted sum of these *squared*
+indices: a rational function of theta, smooth wherever S and Q^T Q are non-singular, with the same
+minimisers as the index itself for a single index (the square root is monotone), while the index
+has a derivative blowing up nowhere but adds a square root to every Hessian. A weighted sum of
+traces is a weighted sum of variances, the natural scalarisation. Epsilon constraints
+``index <= max`` are imposed as ``trace - max^2 <= 0`` (the one internal convention: c(theta) <= 0).
+
+Q^T Q must be invertible for the Schur complement: that is checked numerically at solutions
+(:func:`nuisance_gram_eigenvalues`), and the structural case (model 12 with tangent axes, whose
+squared-rate columns sum to zero) is resolved before compiling (see :mod:`layout_opt.problem`).
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+__all__ = ["INDEX_NAMES", "index_traces", "CompiledProblem", "compile_problem"]
+
+INDEX_NAMES = ("p_gdop", "w_gdop", "gdop")
+
+
+def _cross(a, b):
+    import casadi as ca
+
+    return ca.horzcat(
+        a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+        a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+        a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+    )
+
+
+def nuisance_sx(x, u, model: str):
+    """Model ``model``'s nuisance columns (scaled by 1/a) as SX, N x k (None for model 6)."""
+    import casadi as ca
+
+    prod = [u[:, j] * x[:, k] + u[:, k] * x[:, j] for j, k in ((0, 1), (0, 2), (1, 2))]
+    ur = u[:, 0] * x[:, 0] + u[:, 1] * x[:, 1] + u[:, 2] * x[:, 2]
+    sq = [u[:, j] * x[:, j] - ur for j in range(3)]
+    if model == "6":
+        return None
+    if model == "9":
+        return ca.horzcat(*prod)
+    if model == "11":
+        return ca.horzcat(sq[0], sq[1], *prod)
+    if model == "12":
+        return ca.horzcat(*sq, *prod)
+    raise ValueError(f"unknown model {model!r}")
+
+
+def index_traces(x, u, model: str) -> dict[str, Any]:
+    """Squared effective indices {p_gdop, w_gdop, gdop} as SX scalars, and Q^T Q under key ``qtq``."""
+    import casadi as ca
+
+    j = ca.horzcat(u, _cross(x, u))
+    s = ca.mtimes(j.T, j)
+    q = nuisance_sx(x, u, model)
+    qtq = None
+    if q is not None:
+        jq = ca.mtimes(j.T, q)
+        qtq = ca.mtimes(q.T, q)
+        s = s - ca.mtimes(jq, ca.solve(qtq, jq.T))  # J^T (I - P_Q) J
+    out = {
+        "p_gdop": ca.trace(ca.inv(s[:3, :3])),
+        "w_gdop": ca.trace(ca.inv(s[3:, 3:])),
+        "gdop": ca.trace(ca.inv(s)),
+        "qtq": qtq,
+    }
+    return out
+
+
+@dataclass(frozen=True)
+class CompiledProblem:
+    """Compiled CasADi functions of one (parameterisation, model, objective, constraints).
+
+    Attributes
+    ----------
+    n_params : int
+    fg : casadi.Function
+        theta -> (objective, gradient (n_params,)).
+    hess : casadi.Function
+        theta -> Hessian of the objective (n_params x n_params).
+    cons : casadi.Function or None
+        theta -> (c (m,), dc/dtheta (m x n_params)); feasible where c <= 0.
+    traces : casadi.Function
+        theta -> the three squared indices (p_gdop^2, w_gdop^2, gdop^2).
+    nlp : dict
+        {"x", "f", "g"} SX expressions for ``casadi.nlpsol``.
+    n_cons : int
+    """
+
+    n_params: int
+    fg: Any
+    hess: Any
+    cons: Any
+    traces: Any
+    qtq_eig: Any
+    nlp: dict
+    n_cons: int
+
+    def value(self, theta: np.ndarray) -> float:
+        return float(self.fg(theta)[0])
+
+    def value_grad(self, theta: np.ndarray) -> tuple[float, np.ndarray]:
+        f, g = self.fg(theta)
+        return float(f), np.asarray(g, dtype=float).ravel()
+
+    def hessian(self, theta: np.ndarray) -> np.ndarray:
+        return np.asarray(self.hess(theta), dtype=float)
+
+    def constraints(self, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        if self.cons is None:
+            return np.zeros(0), np.zeros((0, self.n_params))
+        c, dc = self.cons(theta)
+        return np.asarray(c, dtype=float).ravel(), np.asarray(dc, dtype=float).reshape(self.n_cons, -1)
+
+    def index_values(self, theta: np.ndarray) -> dict[str, float]:
+        """The three indices (square roots of the traces; nan where not finite/positive)."""
+        t = np.asarray(self.traces(theta), dtype=float).ravel()
+        return {k: float(np.sqrt(v)) if np.isfinite(v) and v > 0 else float("inf")
+                for k, v in zip(INDEX_NAMES, t, strict=True)}
+
+
+@functools.lru_cache(maxsize=64)
+def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
+                    constraints: tuple[tuple[str, float], ...]) -> CompiledProblem:
+    """Build and compile the objective sum_k w_k index_k^2 and constraints index^2 - max^2 <= 0.
+
+    Cached per process (all arguments are hashable frozen data), so a worker compiles once.
+    """
+    import casadi as ca
+
+    theta = ca.SX.sym("theta", param.n_params)
+    x, u = param.symbolic(theta)
+    tr = index_traces(x, u, model)
+    f = sum((w * tr[name] for name, w in objective), ca.SX(0))
+    grad = ca.gradient(f, theta)
+    hess, _ = ca.hessian(f, theta)
+    fg = ca.Function("fg", [theta], [f, grad])
+    hf = ca.Function("hessian_f", [theta], [hess])
+    traces = ca.Function("traces", [theta], [ca.vertcat(*[tr[k] for k in INDEX_NAMES])])
+    qtq = tr["qtq"] if tr["qtq"] is not None else ca.SX(1, 1)
+    qtq_f = ca.Function("qtq", [theta], [qtq])
+    g = ca.vertcat(*[tr[name] - mx**2 for name, mx in constraints]) if constraints else ca.SX(0, 1)
+    cons = None
+    if constraints:
+        cons = ca.Function("cons", [theta], [g, ca.jacobian(g, theta)])
+    return CompiledProblem(
+        n_params=param.n_params, fg=fg, hess=hf, cons=cons, traces=traces, qtq_eig=qtq_f,
+        nlp={"x": theta, "f": f, "g": g}, n_cons=len(constraints),
+    )
+
+
+def nuisance_gram_eigenvalues(compiled: CompiledProblem, theta: np.ndarray) -> np.ndarray:
+    """Eigenvalues of Q^T Q at theta (ascending; empty for model 6)."""
+    m = np.asarray(compiled.qtq_eig(theta), dtype=float)
+    if m.size <= 1 and not np.any(m):
+        return np.zeros(0)
+    return np.linalg.eigvalsh(m)
