@@ -1,0 +1,1 @@
+"""Performance benchmarks (measured figures, returned as data; never asserted in tests)."""
