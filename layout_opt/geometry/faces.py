@@ -166,7 +166,7 @@ class FacePattern:
         """Uniform in-plane angles (normal 2-vectors, normalised)."""
         return self.normalise(rng.standard_normal(self.n_params))
 
-    def from_layout(self, layout: Layout, *, tol: float = 1e-9) -> np.ndarray:
+    def from_layout(self, layout: Layout, *, tol: float = 1e-5) -> np.ndarray:
         """Normalised theta of a layout of dual units at exactly these face points (ValueError otherwise)."""
         if layout.n != self.n:
             raise ValueError(f"the layout has {layout.n} accelerometers, the pattern {self.n}")
@@ -185,7 +185,7 @@ class FacePattern:
         return self.normalise(theta)
 
     @classmethod
-    def of_layout(cls, layout: Layout, *, tol: float = 1e-9) -> FacePattern:
+    def of_layout(cls, layout: Layout, *, tol: float = 1e-5) -> FacePattern:
         """The pattern of a dual-unit layout whose units sit at face points (ValueError otherwise)."""
         x = layout.positions[::2] / layout.size
         codes = []

@@ -195,7 +195,7 @@ class SphereParameterisation:
         theta = rng.standard_normal(self.n_params)
         return self.normalise(theta)
 
-    def from_layout(self, layout: Layout, *, tol: float = 1e-9) -> np.ndarray:
+    def from_layout(self, layout: Layout, *, tol: float = 1e-5) -> np.ndarray:
         """The normalised theta of a layout of this shape, or ValueError saying why it does not fit.
 
         Sensors must come unit by unit (m consecutive sensors share a point); axis signs are free

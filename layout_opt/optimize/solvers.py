@@ -204,7 +204,8 @@ def check_options(name: str, options: dict[str, Any] | None, *, n_constraints: i
         if kind is float and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)
         if not isinstance(value, kind) or isinstance(value, bool):
-            raise ValueError(f"option {key!r} of solver {name} expects a {kind.__name__}, got {value!r}")
+            what = {int: "an integer", float: "a number", str: "a string"}[kind]
+            raise ValueError(f"option {key!r} of solver {name} expects {what}, got {value!r}")
         out[key] = value
     if name == "ipopt" and out["hessian"] not in ("exact", "limited-memory"):
         raise ValueError(f"option 'hessian' of solver ipopt expects exact or limited-memory, got {out['hessian']!r}")

@@ -1,0 +1,144 @@
+"""``layout-opt optimize PROBLEM.yaml``: multi-start design optimisation, results written atomically."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from ..config.layout_file import load_layout
+from ..config.problem import load_problem_file
+from ..errors import InputError
+from ..io import atomic_directory, atomic_write_text, dump_json, write_layout
+from ..optimize import optimize, stationarity
+from ..optimize.serialize import result_dict, stationarity_dict
+
+HELP = "optimise a layout for a problem YAML (multi-start, exact derivatives) and certify it"
+
+
+def configure(p: argparse.ArgumentParser) -> None:
+    p.add_argument("problem", help="problem YAML file")
+    p.add_argument("--out", metavar="DIR", help="result directory (default results/<name>/)")
+    p.add_argument("--starts", type=int, metavar="K", help="number of random starts (overrides the file)")
+    p.add_argument("--seed", type=int, metavar="S", help="run seed (overrides the file)")
+    p.add_argument("--workers", type=int, metavar="W", help="worker processes (overrides the file)")
+    p.add_argument("--solver", metavar="NAME", help="solver (overrides the file), e.g. ipopt, nlopt:LD_SLSQP")
+    p.add_argument("--reference", action="append", default=[], metavar="LAYOUT",
+                   help="also evaluate this layout file as a start point (stationarity); repeatable")
+    p.add_argument("--json", action="store_true", help="print result.json on stdout")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+class _Bar:
+    """A one-line progress bar over starts on stderr."""
+
+    def __init__(self, enabled: bool):
+        self.enabled = enabled
+
+    def __call__(self, done: int, total: int, res) -> None:
+        if not self.enabled:
+            return
+        width = 30
+        fill = int(width * done / total)
+        val = f"{res.objective:.7g}" if math.isfinite(res.objective) else "inf"
+        sys.stderr.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {done}/{total} starts, last {val} "
+                         f"({res.status})   ")
+        if done == total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+def run(args: argparse.Namespace) -> int:
+    problem, solver, file_refs = load_problem_file(args.problem)
+    for flag, val, low in (("--starts", args.starts, 1), ("--seed", args.seed, 0), ("--workers", args.workers, 1)):
+        if val is not None and val < low:
+            raise InputError(f"{flag}: expected an integer >= {low}, got {val}")
+    name = args.solver or solver.name
+    options = solver.options if args.solver in (None, solver.name) else {}
+    starts = args.starts or solver.starts
+    seed = solver.seed if args.seed is None else args.seed
+    workers = args.workers or solver.workers
+    try:
+        from ..optimize import check_options
+
+        check_options(name, options, n_constraints=len(problem.constraints))
+    except ValueError as exc:
+        raise InputError(f"--solver: {exc}") from None
+
+    references = []
+    for ref in [*map(str, file_refs), *args.reference]:
+        lay = load_layout(ref)
+        entry = {"file": ref, "name": lay.name, "status": lay.meta.get("status")}
+        try:
+            entry.update(fits=True, **stationarity_dict(stationarity(problem, lay)))
+        except ValueError as exc:
+            entry.update(fits=False, reason=str(exc))
+        references.append(entry)
+
+    bar = _Bar(not args.quiet and sys.stderr.isatty())
+    result = optimize(problem, solver=name, options=options, starts=starts, seed=seed, workers=workers,
+                      progress=bar)
+    if bar.enabled and result.partial:
+        sys.stderr.write("\n")
+    data = result_dict(result, references=references)
+    out = Path(args.out) if args.out else Path("results") / problem.name
+    _write(out, result, data)
+    if args.json:
+        print(dump_json(data), end="")
+    else:
+        print(_summary(result, data, out))
+    if result.partial:
+        print(f"layout-opt: interrupted; partial result ({len(result.starts)} starts) written to {out}",
+              file=sys.stderr)
+        return 130
+    return 0 if result.best is not None else 1
+
+
+def _write(out: Path, result, data: dict) -> None:
+    from ..plots import save_figure
+    from ..plots.optimize import layout_figure, starts_figure
+
+    with atomic_directory(out) as tmp:
+        tmp = Path(tmp)
+        atomic_write_text(tmp / "result.json", dump_json(data))
+        if result.best_layout is not None:
+            write_layout(tmp / "layout.yaml", result.best_layout)
+            title = (f"{result.problem.name}: best of {len(result.starts)} starts, "
+                     f"{result.problem.objective_name} = {result.best.objective:.6f} (model {result.problem.model})")
+            save_figure(layout_figure(result.best_layout, title=title), tmp / "layout.png")
+        save_figure(starts_figure(result), tmp / "starts.png")
+
+
+def _summary(result, data: dict, out: Path) -> str:
+    prob = result.problem
+    lines = [f"problem {prob.name}: N = {prob.n} {prob.units} ({prob.axes} axes) on the sphere a = {prob.size:g} m, "
+             f"model {prob.model}, objective {prob.objective_name}"]
+    lines.append(f"solver {result.solver}: {len(result.starts)}/{result.n_starts} starts in {result.time_s:.2f} s"
+                 + (" (PARTIAL)" if result.partial else ""))
+    counts: dict[str, int] = {}
+    for s in result.starts:
+        counts[s.status] = counts.get(s.status, 0) + 1
+    lines.append("status: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
+    if result.best is None:
+        lines.append("no start reached a finite feasible value")
+    else:
+        ind = result.best.indices
+        lines.append(f"best: {prob.objective_name} = {result.best.objective:.9f} (start {result.best.index}, "
+                     f"{result.best.piece}); p_gdop {ind['p_gdop']:.6f}, w_gdop {ind['w_gdop']:.6f}, "
+                     f"gdop {ind['gdop']:.6f}")
+    if result.bound is not None:
+        lines.append(f"bound {result.bound:.9f}: {'CERTIFIED global optimum' if result.certified else 'not certified'}"
+                     + (f", gap {result.gap:.3g}" if result.gap is not None else "")
+                     + f"; {result.success_count} of {len(result.starts)} starts within {prob.certify_tol:g}")
+    for ref in data["references"]:
+        if ref.get("fits"):
+            verdict = "stationary" if ref["stationary"] else "NOT stationary"
+            lines.append(f"reference {ref['name']}: {prob.objective_name} = {ref['objective']:.9f}, gradient norm "
+                         f"on the manifold {ref['grad_norm']:.3g} ({verdict})")
+        else:
+            lines.append(f"reference {ref['name']}: does not fit the problem ({ref['reason']})")
+    for note in result.notes:
+        lines.append(f"note: {note}")
+    lines.append(f"written: {out}/result.json, layout.yaml, layout.png, starts.png")
+    return "\n".join(lines)

@@ -1,0 +1,180 @@
+"""The problem YAML: schema, validation with file:key-path messages, and the DesignProblem it builds.
+
+::
+
+    name: paper-sphere-dual-12   # results go to results/<name>/ unless --out says otherwise
+    description: ...             # optional free text
+    n: 12                        # number of single-axis accelerometers (sensing axes)
+    size: 0.035                  # a [m]
+    mount: sphere                # sphere (this version)
+    units: dual                  # single | dual | triaxial
+    axes: tangent                # free | tangent | aligned
+    model: "9"                   # "6" | "9" | "11" | "12" (an integer is accepted too)
+    objective: gdop              # p_gdop | w_gdop | gdop | {weighted: {gdop: 1.0, w_gdop: 0.5}}
+    constraints: []              # [{index: w_gdop, max: 0.9}]
+    certify_tol: 1.0e-6          # optional: certified when best - bound <= this
+    references: [layouts/x.yaml] # optional: layout files (relative to this file) evaluated as start points
+    solver: {name: ipopt, starts: 20, seed: 0, workers: 1, options: {}}
+
+A weighted objective minimises sum_k weight_k * index_k^2 (see :mod:`layout_opt.symbolic`). Every
+error is one :class:`~layout_opt.errors.InputError` line: file, key path, what was expected.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+from ..errors import InputError
+from ..problem import DesignProblem, ProblemError
+from .common import as_positive, read_yaml_mapping, validate_model
+
+__all__ = ["ProblemFile", "SolverSpec", "load_problem", "load_problem_file", "problem_from_mapping"]
+
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
+Index = Literal["p_gdop", "w_gdop", "gdop"]
+
+
+class ConstraintSpec(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    index: Index
+    max: Any
+
+    @field_validator("max", mode="before")
+    @classmethod
+    def _max(cls, v: Any) -> float:
+        return as_positive(v, "largest allowed index")
+
+
+class SolverSpec(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    name: str = "ipopt"
+    starts: int = Field(default=20, ge=1)
+    seed: int = Field(default=0, ge=0)
+    workers: int = Field(default=1, ge=1)
+    options: dict[str, Any] = Field(default_factory=dict)
+
+
+class ProblemFile(BaseModel):
+    """Schema of a problem file (see the module docstring)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str
+    description: str = ""
+    n: int = Field(ge=1)
+    size: Any
+    mount: Literal["sphere"] = "sphere"
+    units: Literal["single", "dual", "triaxial"]
+    axes: Literal["free", "tangent", "aligned"]
+    model: Any = "6"
+    objective: Any = "gdop"
+    constraints: list[ConstraintSpec] = Field(default_factory=list)
+    certify_tol: Any = 1e-6
+    references: list[str] = Field(default_factory=list)
+    solver: SolverSpec = Field(default_factory=SolverSpec)
+
+    @field_validator("name", mode="before")
+    @classmethod
+    def _name(cls, v: Any) -> str:
+        if not isinstance(v, str) or not _NAME.match(v):
+            raise ValueError(
+                f"expected a file-name-safe string (letters, digits, '_', '.', '+', '-'), got {v!r}"
+            )
+        return v
+
+    @field_validator("size", mode="before")
+    @classmethod
+    def _size(cls, v: Any) -> float:
+        return as_positive(v, "sphere radius a [m]")
+
+    @field_validator("certify_tol", mode="before")
+    @classmethod
+    def _tol(cls, v: Any) -> float:
+        return as_positive(v, "certificate tolerance")
+
+    @field_validator("model", mode="before")
+    @classmethod
+    def _model(cls, v: Any) -> str:
+        s = str(v) if isinstance(v, (int, str)) and not isinstance(v, bool) else None
+        if s not in ("6", "9", "11", "12"):
+            raise ValueError(f"expected one of '6', '9', '11', '12', got {v!r}")
+        return s
+
+    @field_validator("objective", mode="before")
+    @classmethod
+    def _objective(cls, v: Any) -> dict[str, float]:
+        names = ("p_gdop", "w_gdop", "gdop")
+        if isinstance(v, str) and v in names:
+            return {v: 1.0}
+        if isinstance(v, dict) and set(v) == {"weighted"} and isinstance(v["weighted"], dict) and v["weighted"]:
+            out = {}
+            for k, w in v["weighted"].items():
+                if k not in names:
+                    raise ValueError(f"unknown index {k!r} in weighted (allowed: {', '.join(names)})")
+                out[k] = as_positive(w, f"weight of {k}")
+            return out
+        raise ValueError(f"expected p_gdop, w_gdop, gdop or {{weighted: {{index: weight, ...}}}}, got {v!r}")
+
+
+def problem_from_mapping(data: dict[str, Any], *, file: str | None = None) -> tuple[DesignProblem, SolverSpec]:
+    """Validate a problem mapping; the problem and its solver section, or one-line InputError.
+
+    Use :func:`load_problem_file` for the whole spec (reference layouts included).
+    """
+    problem, solver, _ = _build(data, file=file)
+    return problem, solver
+
+
+def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, SolverSpec, list[str]]:
+    from ..optimize.solvers import check_options
+
+    spec: ProblemFile = validate_model(ProblemFile, data, file=file)  # type: ignore[assignment]
+    objective = tuple(spec.objective.items())
+    try:
+        problem = DesignProblem(
+            name=spec.name, n=spec.n, size=spec.size, units=spec.units, axes=spec.axes, model=spec.model,
+            objective=objective, constraints=tuple((c.index, c.max) for c in spec.constraints),
+            mount=spec.mount, certify_tol=spec.certify_tol, description=spec.description,
+        )
+    except ProblemError as exc:
+        raise InputError(str(exc), file=file, key=exc.key) from None
+    from ..optimize.solvers import SOLVERS
+
+    if spec.solver.name in SOLVERS:
+        for key in spec.solver.options:
+            if key not in SOLVERS[spec.solver.name].options:
+                allowed = ", ".join(SOLVERS[spec.solver.name].options)
+                raise InputError(f"unknown option for solver {spec.solver.name} (allowed: {allowed})",
+                                 file=file, key=f"solver.options.{key}")
+    try:
+        check_options(spec.solver.name, spec.solver.options, n_constraints=len(problem.constraints))
+    except ValueError as exc:
+        key = "solver.name" if "unknown solver" in str(exc) or "does not support" in str(exc) else "solver.options"
+        raise InputError(str(exc), file=file, key=key) from None
+    return problem, spec.solver, list(spec.references)
+
+
+def load_problem(path: str | Path) -> tuple[DesignProblem, SolverSpec]:
+    """Read and validate a problem YAML file."""
+    problem, solver, _ = load_problem_file(path)
+    return problem, solver
+
+
+def load_problem_file(path: str | Path) -> tuple[DesignProblem, SolverSpec, list[Path]]:
+    """Problem, solver section and the reference layout paths (resolved against the file's directory)."""
+    data = read_yaml_mapping(path, what="problem")
+    problem, solver, refs = _build(data, file=str(path))
+    base = Path(path).parent
+    out = []
+    for i, ref in enumerate(refs):
+        p = base / ref
+        if not p.is_file():
+            raise InputError(f"no such layout file {str(p)!r}", file=str(path), key=f"references[{i}]")
+        out.append(p)
+    return problem, solver, out
