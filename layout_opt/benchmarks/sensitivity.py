@@ -126,7 +126,7 @@ def run_mc_benchmark(*, quick: bool = False) -> dict:
         t_mc = _best(lambda layout=layout, k=k: monte_carlo(layout, model, errors, states, samples=k, rng=1),
                      repeats)
         t_floor = _best(lambda layout=layout, k=k: _floor(layout, errors, states, k, 1), repeats)
-        t_loop = _best(lambda layout=layout: _loop_mc(layout, model, errors, states, k_loop, 1), 1)
+        t_loop = _best(lambda layout=layout, kl=k_loop: _loop_mc(layout, model, errors, states, kl, 1), 1)
         per_mc = t_mc / k
         per_loop = t_loop / k_loop
         per_floor = t_floor / k

@@ -1,0 +1,127 @@
+"""``layout-opt sensitivity LAYOUT --problem PROBLEM.yaml``: installation-error sensitivity of a layout.
+
+Monte-Carlo (exact perturbed geometry, nominal decoder) with standard errors, next to the first-order
+closed form and, for uniform errors, a rigorous bound on the first-order remainder.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from ..config.layout_file import load_layout
+from ..config.sensitivity import load_sensitivity_section
+from ..errors import InputError
+from ..io import dump_json
+from ..model import MODELS, evaluate_model
+from ..sensitivity import first_order, first_order_remainder_bound, monte_carlo
+
+HELP = "installation-error sensitivity of a layout: Monte-Carlo and first order (the problem's sensitivity:)"
+
+LIN = "p'' + g  [m/s^2]"
+ANG = "w'  [rad/s^2]"
+_UNKNOWNS = ("f_x", "f_y", "f_z", "alpha_x", "alpha_y", "alpha_z")
+
+
+def configure(p: argparse.ArgumentParser) -> None:
+    p.add_argument("layout", help="layout YAML file")
+    p.add_argument("--problem", required=True, help="problem YAML file with a sensitivity: section")
+    p.add_argument("--samples", type=int, help="Monte-Carlo samples (default: the section's samples)")
+    p.add_argument("--seed", type=int, help="random seed (default: the section's seed)")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.samples is not None and args.samples < 2:
+        raise InputError(f"--samples: expected an integer >= 2, got {args.samples}")
+    if args.seed is not None and args.seed < 0:
+        raise InputError(f"--seed: expected a non-negative integer, got {args.seed}")
+    spec = load_sensitivity_section(args.problem)
+    layout = load_layout(args.layout)
+    model = spec.model
+    need = MODELS[model].n_unknowns
+    if layout.n < need:
+        raise InputError(f"model {model} has {need} unknowns and needs at least {need} accelerometers, "
+                         f"got {layout.n}", file=args.layout, key="accelerometers")
+    report = evaluate_model(layout, model)
+    if not report.motion_identifiable:
+        raise InputError(f"p'' and w' are not identifiable under model {model} ({report.reason})",
+                         file=args.layout, key="accelerometers")
+    samples = args.samples if args.samples is not None else spec.samples
+    seed = args.seed if args.seed is not None else spec.seed
+    errors = spec.error_model()
+    states = spec.states()
+    mc = monte_carlo(layout, model, errors, states, samples=samples, rng=seed)
+    fo = first_order(layout, model, errors, states)
+    bound = first_order_remainder_bound(layout, model, errors, states) if errors.distribution == "uniform" else None
+    data = {
+        "layout": layout.name,
+        "layout_status": layout.meta.get("status"),
+        "size": layout.size,
+        "model": model,
+        "model_valid": report.valid,
+        "distribution": errors.distribution,
+        "position_error": errors.position,
+        "axis_error": errors.axis,
+        "scale_factor_error": errors.scale_factor,
+        "bias_error": errors.bias,
+        "gravity": spec.gravity,
+        "states": states.n,
+        "samples": samples,
+        "seed": seed,
+        "rms_linear": mc.rms_linear,
+        "rms_linear_se": mc.rms_linear_se,
+        "rms_angular": mc.rms_angular,
+        "rms_angular_se": mc.rms_angular_se,
+        "rms_angular_times_a": mc.rms_angular * layout.size,
+        "components": {
+            k: {"rms": math.sqrt(m), "mse": m, "mse_se": se,
+                "first_order_rms": math.sqrt(f)}
+            for k, m, se, f in zip(_UNKNOWNS, mc.component_mse, mc.component_mse_se, fo.component_mse,
+                                   strict=True)
+        },
+        "first_order": {
+            "rms_linear": fo.rms_linear,
+            "rms_angular": fo.rms_angular,
+            "bias_rms_linear": math.sqrt(fo.bias_mse_linear),
+            "bias_rms_angular": math.sqrt(fo.bias_mse_angular),
+            "mse_remainder_bound_linear": None if bound is None else bound[0],
+            "mse_remainder_bound_angular": None if bound is None else bound[1],
+        },
+        "seconds": mc.seconds,
+    }
+    if args.json:
+        print(dump_json(data), end="")
+        return 0
+    print(_table(data))
+    return 0
+
+
+def _table(d: dict) -> str:
+    status = f" ({d['layout_status']})" if d.get("layout_status") else ""
+    grav = "on" if d["gravity"] else "off"
+    lines = [
+        f"installation-error sensitivity of {d['layout']}{status}, a = {d['size'] * 1000:g} mm, model {d['model']}"
+        + ("" if d["model_valid"] else " (MISSPECIFIED for this layout)"),
+        f"errors: position {d['position_error'] * 1000:g} mm, axis {d['axis_error']:g} rad, "
+        f"{d['distribution']}; scale {d['scale_factor_error']:g}, bias {d['bias_error']:g} m/s^2; gravity {grav}",
+        f"{d['states']} motion state(s), {d['samples']} samples, seed {d['seed']} ({d['seconds']:.3g} s)",
+        "",
+        f"{'output':<22}{'Monte-Carlo RMS':>18}{'+- s.e.':>12}{'first order':>14}",
+        f"{LIN:<22}{d['rms_linear']:>18.5g}{d['rms_linear_se']:>12.2g}"
+        f"{d['first_order']['rms_linear']:>14.5g}",
+        f"{ANG:<22}{d['rms_angular']:>18.5g}{d['rms_angular_se']:>12.2g}"
+        f"{d['first_order']['rms_angular']:>14.5g}",
+        "",
+        f"{'component':<22}{'Monte-Carlo RMS':>18}{'':>12}{'first order':>14}",
+    ]
+    for k, c in d["components"].items():
+        unit = "[m/s^2]" if k.startswith("f") else "[rad/s^2]"
+        lines.append(f"{k + '  ' + unit:<22}{c['rms']:>18.5g}{'':>12}{c['first_order_rms']:>14.5g}")
+    fo = d["first_order"]
+    if fo["mse_remainder_bound_linear"] is not None:
+        lines.append("")
+        lines.append(f"first-order remainder bound on the mean squared error: "
+                     f"{fo['mse_remainder_bound_linear']:.3g} m^2/s^4 (linear), "
+                     f"{fo['mse_remainder_bound_angular']:.3g} rad^2/s^4 (angular)")
+    return "\n".join(lines)
