@@ -75,6 +75,7 @@ __all__ = [
     "failure_analysis",
     "detection_probability",
     "simulate_fdi",
+    "clean_readings",
     "remove_sensors",
     "pair_indices",
     "default_model",
@@ -157,7 +158,7 @@ class ParityAnalysis:
         Classes (size >= 2) of detectable sensors whose parity vectors are parallel
         (|cos| >= 1 - ``isolate_tol``): a fault in one cannot be told from a fault in another.
     min_angle_deg : float
-        Smallest angle between the lines of two detectable parity vectors [deg] (90 if fewer than
+        Smallest angle between the lines of two detectable parity vectors [deg] (nan if fewer than
         two detectable sensors; 0 when some pair is parallel).
     model_valid : bool
         The model's assumption holds for the layout (see ``evaluate_model``).
@@ -226,7 +227,7 @@ def parity_analysis(
         np.fill_diagonal(c, 0.0)
         min_angle = math.degrees(math.acos(min(1.0, float(c.max()))))
     else:
-        min_angle = 90.0
+        min_angle = math.nan
     rep = evaluate_model(layout, spec.name, rtol=rtol)
     for arr in (v, p, norms, cos):
         arr.setflags(write=False)

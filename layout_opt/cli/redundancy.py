@@ -24,6 +24,8 @@ from ..redundancy import (
     simulate_fdi,
 )
 
+FDI_LIMIT = 20_000_000  # simulated readings (sensors x runs x samples x sensors) held in memory at once
+
 HELP = "redundancy of a layout: parity space, fault detection/isolation, tolerated failures"
 
 __all__ = ["HELP", "configure", "run", "analyse", "write_reference_results"]
@@ -70,8 +72,6 @@ def _check(args: argparse.Namespace) -> None:
                            ("--max-patterns", args.max_patterns, 1)):
         if val < low:
             raise InputError(f"{flag}: expected an integer >= {low}, got {val}")
-    if args.fdi and args.trials * args.samples * 1 > 2_000_000:
-        raise InputError(f"--trials x --samples = {args.trials * args.samples} is too large (limit 2e6)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -81,6 +81,10 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"expected at least 6 accelerometers (six unknowns p'', w'), got {layout.n}",
                          file=args.file, key="accelerometers")
     model = args.model or default_model(layout)
+    size = layout.n**2 * args.trials * args.samples
+    if args.fdi and size > FDI_LIMIT:
+        raise InputError(f"--fdi with N = {layout.n}: N^2 x --trials x --samples = {size:.3g} readings is "
+                         f"too many (limit {FDI_LIMIT:.0e}); lower --trials or --samples")
     par = parity_analysis(layout, model)
     if args.fdi and par.dim == 0:
         raise InputError(f"model {model} has no redundancy on this layout (rank {par.rank} = N): "
@@ -148,11 +152,12 @@ def _summary(data: dict[str, dict[str, dict]]) -> str:
             k1 = d["failures"][0]["worst_gdop"] if d["failures"] else None
             k1s = f"{k1:.4f}" if k1 is not None else "-"
             gd = f"{d['gdop']:.4f}" if d["gdop"] is not None else "-"
+            ang = "-" if d["min_parity_angle_deg"] is None else f"{d['min_parity_angle_deg']:.3f}"
             lines.append(
                 f"{name:<24}{d['status'] or '-':<15}{model:>5}{('yes' if d['model_valid'] else 'no'):>6}"
                 f"{d['rank']:>5}{d['parity_dim']:>3}{('all' if all(d['detectable']) else 'no'):>7}"
                 f"{('yes' if d['isolable'] else 'no'):>9}{len(d['indistinguishable_groups']):>7}"
-                f"{d['min_parity_angle_deg']:>10.3f}{d['tolerates']:>10}{gd:>8}{k1s:>10}")
+                f"{ang:>10}{d['tolerates']:>10}{gd:>8}{k1s:>10}")
     paper = data.get("paper-spherical-12", {}).get("9")
     if paper:
         k3 = next((c for c in paper["failures"] if c["k"] == 3), None)
