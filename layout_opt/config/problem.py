@@ -15,6 +15,7 @@
     certify_tol: 1.0e-6          # optional: certified when best - bound <= this
     references: [layouts/x.yaml] # optional: layout files (relative to this file) evaluated as start points
     solver: {name: ipopt, starts: 20, seed: 0, workers: 1, options: {}}
+    sensitivity: {...}           # optional: installation-error settings for `layout-opt sensitivity`
 
 A weighted objective minimises sum_k weight_k * index_k^2 (see :mod:`layout_opt.symbolic`). Every
 error is one :class:`~layout_opt.errors.InputError` line: file, key path, what was expected.
@@ -78,6 +79,7 @@ class ProblemFile(BaseModel):
     certify_tol: Any = 1e-6
     references: list[str] = Field(default_factory=list)
     solver: SolverSpec = Field(default_factory=SolverSpec)
+    sensitivity: dict[str, Any] | None = None  # read and validated by `layout-opt sensitivity`, not here
 
     @field_validator("name", mode="before")
     @classmethod
