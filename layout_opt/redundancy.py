@@ -76,6 +76,7 @@ __all__ = [
     "detection_probability",
     "simulate_fdi",
     "clean_readings",
+    "motion_arrays",
     "remove_sensors",
     "pair_indices",
     "default_model",
@@ -575,13 +576,30 @@ class Motion:
         return f, alpha, w
 
 
-def clean_readings(layout: Layout, model: str, motion: Motion, samples: int) -> tuple[np.ndarray, np.ndarray]:
-    """Exact readings A_i(t) = u_i . s(r_i, t) [m/s^2], shape (samples, N), and truth (f, alpha) (samples, 6).
+def motion_arrays(motion, samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """f [m/s^2], alpha [rad/s^2], w [rad/s], each (T, 3), from a :class:`Motion` (sampled ``samples``
+    times) or from any states object with ``specific_force``, ``angular_acceleration`` and
+    ``angular_velocity`` arrays of shape (S, 3) (e.g. :class:`layout_opt.sensitivity.MotionStates`;
+    then T = S and ``samples`` is ignored)."""
+    if hasattr(motion, "sample"):
+        return motion.sample(samples)
+    try:
+        arrs = [np.atleast_2d(np.asarray(getattr(motion, k), dtype=float))
+                for k in ("specific_force", "angular_acceleration", "angular_velocity")]
+    except AttributeError:
+        raise TypeError(f"motion must be a Motion or motion states, got {type(motion).__name__}") from None
+    if any(a.ndim != 2 or a.shape[1] != 3 or a.shape[0] != arrs[0].shape[0] for a in arrs):
+        raise ValueError(f"motion states must be three (S, 3) arrays, got {[a.shape for a in arrs]}")
+    return arrs[0], arrs[1], arrs[2]
 
-    For model "6" (rate terms known from elsewhere) the known term u_i . w x (w x r_i) is subtracted,
-    as that model's user would.
+
+def clean_readings(layout: Layout, model: str, motion, samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Exact readings A_i(t) = u_i . s(r_i, t) [m/s^2], shape (T, N), and truth (f, alpha), (T, 6).
+
+    ``motion``: see :func:`motion_arrays`. For model "6" (rate terms known from elsewhere) the known
+    term u_i . w x (w x r_i) is subtracted, as that model's user would.
     """
-    f, alpha, w = motion.sample(samples)
+    f, alpha, w = motion_arrays(motion, samples)
     r = layout.positions
     s = specific_force_field(r, f[:, None, :], alpha[:, None, :], w[:, None, :])  # (T, N, 3)
     a = np.einsum("tni,ni->tn", s, layout.axes)
@@ -667,7 +685,7 @@ def simulate_fdi(
     fault: float | None = None,
     sigma: float = 1e-3,
     false_alarm: float = 1e-3,
-    motion: Motion | None = None,
+    motion=None,
     trials: int = 100,
     samples: int = 40,
     rng: np.random.Generator | int | None = 0,
@@ -682,6 +700,9 @@ def simulate_fdi(
     ----------
     fault : float, optional
         Fault size [m/s^2]; default 6 sigma.
+    motion : Motion or motion states, optional
+        The excitation (default ``Motion()``); see :func:`motion_arrays` (the sensitivity module's
+        ``MotionStates`` work too, and then fix the number of samples).
     trials, samples : int
         Runs per faulty sensor (and fault-free runs), samples per run.
     rng : Generator, int or None
@@ -694,12 +715,15 @@ def simulate_fdi(
         raise ValueError(f"need trials >= 1 and samples >= 2, got {trials}, {samples}")
     fault = 6.0 * sigma if fault is None else float(fault)
     motion = Motion() if motion is None else motion
+    a0, truth = clean_readings(layout, spec.name, motion, samples)  # (T, N), (T, 6)
+    samples = a0.shape[0]
+    if samples < 2:
+        raise ValueError(f"need at least 2 motion samples, got {samples}")
     gen = np.random.default_rng(rng)
     seed = rng if isinstance(rng, int) else None
     par = parity_analysis(layout, spec.name, rtol=rtol)
     test = ParityTest(par.basis, sigma, false_alarm, np.array(par.detectable))
     n = layout.n
-    a0, truth = clean_readings(layout, spec.name, motion, samples)  # (T, N), (T, 6)
     d_full = decoder(layout, spec.name, rtol=rtol)[:6]  # (6, N)
     d_ex = _exclusion_decoders(layout, spec.name, rtol)  # (N, 6, N)
 
@@ -816,7 +840,8 @@ def worst_single_failure_gdop_function(n: int, model: str, *, beta: float = 20.0
         g_i = (M^-1 h_i)[:6],   L_ii = h_i^T M^-1 h_i = 1 - P_ii,
 
     the (f, alpha) block of the inverse, i.e. the effective GDOP of the reduced layout (nuisance
-    projected out). It is infinite where sensor i is indispensable (P_ii = 0). The smooth surrogate
+    projected out). It is infinite where sensor i is indispensable (P_ii = 0; floored here at 1e-12, so
+    the value is huge but finite). The smooth surrogate
     of max_i g_i (g_i = GDOP_(-i)^2) is the shifted log-sum-exp
 
         S = c + (1/beta) log sum_i exp(beta (g_i - c)),   c = max_i g_i,
@@ -856,7 +881,9 @@ def worst_single_failure_gdop_function(n: int, model: str, *, beta: float = 20.0
     gdop2 = ca.sum1(ca.sum2(minv_ht[:6, :] ** 2))
     lev = ca.sum1(h.T * minv_ht).T  # L_ii = h_i^T M^-1 h_i, (N x 1)
     g6 = minv_ht[:6, :]  # column i = (M^-1 h_i)[:6]
-    without = gdop2 + ca.sum1(g6**2).T / (1 - lev)
+    # 1 - L_ii = P_ii >= 0 in exact arithmetic; floored at 1e-12 so that an indispensable sensor gives a
+    # huge finite value (~1e12 x |g_i|^2) instead of a rounding-signed infinity.
+    without = gdop2 + ca.sum1(g6**2).T / ca.fmax(1 - lev, 1e-12)
     c = ca.mmax(without)
     lse = c + ca.log(ca.sum1(ca.exp(beta * (without - c)))) / beta
     return ca.Function(
@@ -865,7 +892,7 @@ def worst_single_failure_gdop_function(n: int, model: str, *, beta: float = 20.0
     )
 
 
-def isolability_function(n: int, model: str):
+def isolability_function(n: int, model: str, *, beta: float = 50.0):
     """CasADi Function of the squared cosines between the parity vectors of all sensor pairs.
 
     P = I - H (H^T H)^-1 H^T (H scaled, full column rank assumed), and for i < j in the order of
@@ -874,12 +901,23 @@ def isolability_function(n: int, model: str):
         c_ij = P_ij^2 / (P_ii P_jj) = cos^2(theta_ij),
 
     smooth wherever every P_ii > 0. "Every single fault isolable with margin theta_min" is the set of
-    constraints c_ij <= cos^2(theta_min) together with P_ii >= delta (detectability), both outputs.
+    constraints c_ij <= cos^2(theta_min) together with P_ii >= delta (detectability), both outputs;
+    or, as one constraint, the shifted log-sum-exp of the c_ij (c = max c_ij,
+    S = c + log(sum exp(beta (c_ij - c))) / beta, max <= S <= max + log(N(N-1)/2) / beta) <= cos^2(theta_min).
+
+    Parameters
+    ----------
+    n : int
+        Number of sensors N (> number of unknowns of ``model``).
+    model : {"6", "9", "11", "12"}
+    beta : float
+        Sharpness of the log-sum-exp (> 0).
 
     Returns
     -------
     casadi.Function
-        ``isolability(positions[N x 3] m, axes[N x 3], size m) -> (cos2[N(N-1)/2 x 1], p_diag[N x 1])``.
+        ``isolability(positions[N x 3] m, axes[N x 3], size m) -> (cos2[N(N-1)/2 x 1], p_diag[N x 1],
+        cos2_lse, cos2_max)``.
     """
     import casadi as ca
 
@@ -887,6 +925,8 @@ def isolability_function(n: int, model: str):
     if n <= spec.n_unknowns:
         raise ValueError(f"model {spec.name} needs N > {spec.n_unknowns} sensors for a parity space, "
                          f"got N = {n}")
+    if not beta > 0:
+        raise ValueError(f"beta must be positive, got {beta}")
     r = ca.SX.sym("positions", n, 3)
     u = ca.SX.sym("axes", n, 3)
     a = ca.SX.sym("size")
@@ -895,8 +935,10 @@ def isolability_function(n: int, model: str):
     pairs = pair_indices(n)
     pd = ca.diag(p)
     cos2 = ca.vertcat(*[p[i, j] ** 2 / (pd[i] * pd[j]) for i, j in pairs])
-    return ca.Function("isolability", [r, u, a], [cos2, pd], ["positions", "axes", "size"],
-                       ["cos2", "p_diag"])
+    c = ca.mmax(cos2)
+    lse = c + ca.log(ca.sum1(ca.exp(beta * (cos2 - c)))) / beta
+    return ca.Function("isolability", [r, u, a], [cos2, pd, lse, c], ["positions", "axes", "size"],
+                       ["cos2", "p_diag", "cos2_lse", "cos2_max"])
 
 
 def single_failure_gdop(layout: Layout, model: str, *, rtol: float = DEFAULT_RTOL) -> np.ndarray:
@@ -1092,7 +1134,7 @@ def _fdi_lines(kind: str, f: dict) -> list[str]:
     return [
         f"FDI simulation, {kind} faults of {f['fault']:.3g} m/s^2 ({f['fault'] / f['sigma']:.3g} sigma, "
         f"sigma = {f['sigma']:.3g} m/s^2), {f['trials']} runs x {f['samples']} samples per faulty sensor, "
-        f"seed {f['seed']}",
+        f"seed {f['seed']}" + (f", motion: {f['motion']}" if f.get("motion") else ""),
         f"  chi2({f['dof']}) threshold {_fmt(f['threshold'], '.4g')} for P_FA = {f['false_alarm']:g}; "
         f"measured false-alarm rate {_fmt(f['false_alarm_rate'], '.4g')}",
         f"  mean over sensors: detection rate {m['detection_rate']} (analytic {m['detection_expected']}), "

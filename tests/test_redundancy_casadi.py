@@ -74,21 +74,25 @@ def test_gradients_match_finite_differences():
     f = worst_single_failure_gdop_function(n, "9", beta=5.0)
     _fd_check(f, x0, 0, 0, h=1e-7)  # the log-sum-exp surrogate
     _fd_check(f, x0, 2, 3, h=1e-7)  # GDOP^2 without sensor 4
-    g = isolability_function(n, "9")
+    g = isolability_function(n, "9", beta=5.0)
     _fd_check(g, x0, 0, 5, h=1e-7)  # one pair's cos^2
     _fd_check(g, x0, 1, 2, h=1e-7)  # P_33
+    _fd_check(g, x0, 2, 0, h=1e-7)  # log-sum-exp of the cos^2
 
 
 @pytest.mark.parametrize("model", ["6", "9"])
 def test_isolability_matches_parity_analysis(model):
     n = 12
     lay = random_layout(6, n)
-    cos2, pdiag = isolability_function(n, model)(lay.positions, lay.axes, lay.size)
+    cos2, pdiag, _, _ = isolability_function(n, model)(lay.positions, lay.axes, lay.size)
     par = parity_analysis(lay, model)
     pairs = pair_indices(n)
     assert pairs.shape == (n * (n - 1) // 2, 2)
     np.testing.assert_allclose(np.array(cos2).ravel(), par.cos[pairs[:, 0], pairs[:, 1]] ** 2, atol=1e-10)
     np.testing.assert_allclose(np.array(pdiag).ravel(), par.norms**2, atol=1e-12)
+    _, _, lse, mx = isolability_function(n, model, beta=40.0)(lay.positions, lay.axes, lay.size)
+    assert float(mx) == pytest.approx(float(np.max(cos2)), abs=1e-15)
+    assert float(mx) <= float(lse) <= float(mx) + math.log(len(pairs)) / 40.0
     # min angle from the constraint vector equals the analysis' min angle
     min_angle = math.degrees(math.acos(math.sqrt(float(np.max(cos2)))))
     assert min_angle == pytest.approx(par.min_angle_deg, abs=1e-6)
@@ -115,3 +119,17 @@ def test_too_few_sensors_rejected():
         isolability_function(12, "12")
     with pytest.raises(ValueError, match="beta"):
         worst_single_failure_gdop_function(10, "6", beta=0.0)
+    with pytest.raises(ValueError, match="beta"):
+        isolability_function(10, "6", beta=-1.0)
+
+
+def test_indispensable_sensor_gives_a_huge_finite_value():
+    """Seven sensors, model 6, the seventh a copy of the first: removing any of A2..A6 loses the motion."""
+    base = random_layout(9, 6)
+    pos = np.vstack([base.positions, base.positions[:1]])
+    ax = np.vstack([base.axes, base.axes[:1]])
+    _, mx, without = worst_single_failure_gdop_function(7, "6")(pos, ax, base.size)
+    w = np.array(without).ravel()
+    assert np.all(np.isfinite(w))
+    assert np.all(w[1:6] > 1e8) and np.all(w[[0, 6]] < 1e3)
+    assert float(mx) == pytest.approx(float(np.max(w)))

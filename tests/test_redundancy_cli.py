@@ -74,6 +74,15 @@ def test_fdi_and_out_directory(capsys, tmp_path):
     assert json.loads((out / "redundancy.json").read_text()) == d
 
 
+@pytest.mark.parametrize("motion", ["constant", "paper"])
+def test_fdi_motions(capsys, motion):
+    d = run_json(capsys, PAPER, "--model", "9", "--fdi", "--trials", "10", "--samples", "8", "--motion", motion)
+    f = d["fdi"]["bias"]
+    assert f["motion"] == motion and f["samples"] == 8
+    # model 9 holds for this layout, so exact kinematics leave only noise: false alarms at the design rate
+    assert f["false_alarm_rate"] < 0.02
+
+
 @pytest.mark.parametrize(
     ("argv", "message"),
     [

@@ -139,3 +139,29 @@ def test_simulation_rejects_bad_options():
         simulate_fdi(paper(), "9", trials=0)
     with pytest.raises(ValueError, match="freq"):
         Motion(rate=0.0)
+
+
+def test_motion_states_object_is_accepted():
+    """Any object with (S, 3) specific_force / angular_acceleration / angular_velocity drives the
+    simulation (e.g. the sensitivity module's MotionStates); S fixes the number of samples."""
+    from types import SimpleNamespace
+
+    f, alpha, w = Motion().sample(12)
+    states = SimpleNamespace(specific_force=f, angular_acceleration=alpha, angular_velocity=w)
+    a1, t1 = clean_readings(paper(), "9", states, 999)
+    a2, t2 = clean_readings(paper(), "9", Motion(), 12)
+    np.testing.assert_array_equal(a1, a2)
+    np.testing.assert_array_equal(t1, t2)
+    sim = simulate_fdi(paper(), "9", motion=states, trials=5, samples=999, rng=0)
+    assert sim.samples == 12
+    with pytest.raises(TypeError, match="motion"):
+        clean_readings(paper(), "9", object(), 5)
+
+
+def test_sensitivity_excitation_if_available():
+    sens = pytest.importorskip("layout_opt.sensitivity")
+    states = sens.with_gravity(sens.sinusoidal_states(steps=25))
+    a, truth = clean_readings(paper(), "9", states, 0)
+    assert a.shape == (25, 12)
+    np.testing.assert_allclose(truth[:, 3:], states.angular_acceleration)
+    assert np.max(np.abs(a @ parity_basis(observation_matrix(paper(), "9")))) < 1e-9

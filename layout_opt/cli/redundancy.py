@@ -16,6 +16,7 @@ from ..io import atomic_directory, atomic_write_text, dump_json
 from ..model import MODELS, Layout
 from ..redundancy import (
     MAX_PATTERNS,
+    Motion,
     default_model,
     failure_analysis,
     parity_analysis,
@@ -43,23 +44,48 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--sigma", type=float, default=1e-3, help="accelerometer noise sigma [m/s^2] (1e-3)")
     p.add_argument("--fault", type=float, default=6.0, help="fault size in units of sigma (6)")
     p.add_argument("--false-alarm", type=float, default=1e-3, help="design false-alarm rate per sample (1e-3)")
+    p.add_argument("--motion", choices=["sinusoid", "constant", "paper"], default="sinusoid",
+                   help="excitation of --fdi: 'sinusoid' (2 Hz rate and force sinusoids about a constant rate, "
+                        "gravity; 200 Hz sampling), 'constant' (constant rate and gravity) or 'paper' (the "
+                        "sensitivity module's 1 Hz paper excitation with gravity, --samples steps per period)")
     p.add_argument("--max-patterns", type=int, default=MAX_PATTERNS,
                    help=f"enumerate failure patterns up to this many per k, else sample ({MAX_PATTERNS})")
     p.add_argument("--out", metavar="DIR", help="also write redundancy.json, redundancy.txt and figures to DIR")
 
 
+def motion_for(name: str, samples: int):
+    """The excitation named on the command line (see ``--motion``)."""
+    if name == "sinusoid":
+        return Motion()
+    if name == "constant":
+        return Motion(w1=(0.0, 0.0, 0.0), a1=(0.0, 0.0, 0.0))
+    if name == "paper":
+        try:
+            from ..sensitivity import sinusoidal_states, with_gravity
+        except ImportError as exc:  # pragma: no cover - the sensitivity module ships with the package
+            raise InputError(f"--motion paper needs layout_opt.sensitivity ({exc})") from None
+        return with_gravity(sinusoidal_states(steps=samples))
+    raise InputError(f"--motion: expected sinusoid, constant or paper, got {name!r}")
+
+
 def analyse(layout: Layout, model: str, *, fdi: bool = False, seed: int = 0, trials: int = 200,
             samples: int = 40, sigma: float = 1e-3, fault: float = 6.0, false_alarm: float = 1e-3,
-            max_patterns: int = MAX_PATTERNS) -> tuple[dict, object]:
+            max_patterns: int = MAX_PATTERNS, motion: str = "sinusoid") -> tuple[dict, object]:
     """The report dict (and the ParityAnalysis) of one layout and model; ``fault`` in units of sigma."""
     par = parity_analysis(layout, model)
     fa = failure_analysis(layout, model, max_patterns=max_patterns, rng=seed)
     sims = None
     if fdi:
+        exc = motion_for(motion, samples)
         sims = {kind: simulate_fdi(layout, model, kind=kind, fault=fault * sigma, sigma=sigma,
-                                   false_alarm=false_alarm, trials=trials, samples=samples, rng=seed + i)
+                                   false_alarm=false_alarm, trials=trials, samples=samples, rng=seed + i,
+                                   motion=exc)
                 for i, kind in enumerate(("bias", "step"))}
-    return report_dict(layout, par, fa, sims), par
+    data = report_dict(layout, par, fa, sims)
+    if fdi:
+        for f in data["fdi"].values():
+            f["motion"] = motion
+    return data, par
 
 
 def _check(args: argparse.Namespace) -> None:
@@ -91,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
                          "no parity space, so no fault detection (--fdi)", file=args.file)
     data, par = analyse(layout, model, fdi=args.fdi, seed=args.seed, trials=args.trials, samples=args.samples,
                         sigma=args.sigma, fault=args.fault, false_alarm=args.false_alarm,
-                        max_patterns=args.max_patterns)
+                        max_patterns=args.max_patterns, motion=args.motion)
     text = report_text(data)
     if args.out:
         with atomic_directory(args.out) as tmp:
@@ -122,7 +148,8 @@ def _write_one(out: Path, stem: str, data: dict, par, text: str) -> None:
 # Committed reference results
 # ----------------------------------------------------------------------------------------------------
 
-REFERENCE_FDI = {"seed": 0, "trials": 200, "samples": 40, "sigma": 1e-3, "fault": 6.0, "false_alarm": 1e-3}
+REFERENCE_FDI = {"seed": 0, "trials": 200, "samples": 40, "sigma": 1e-3, "fault": 6.0, "false_alarm": 1e-3,
+                 "motion": "sinusoid"}
 
 
 def reference_data(layouts_dir: str | Path = "problems/layouts") -> dict[str, dict[str, dict]]:
@@ -172,6 +199,16 @@ def _summary(data: dict[str, dict[str, dict]]) -> str:
             "  indistinguishable groups: " + "; ".join(", ".join(g) for g in paper["indistinguishable_groups"]),
             f"  tolerates any {paper['tolerates']} failure(s)",
         ]
+        for model in ("9", "6"):
+            for kind, f in (data["paper-spherical-12"][model].get("fdi") or {}).items():
+                m = f["mean"]
+                lines.append(
+                    f"  FDI, model {model}, {kind} faults of {f['fault'] / f['sigma']:.3g} sigma: detection "
+                    f"{m['detection_rate']:.3f} (analytic {m['detection_expected']:.3f}), false alarms "
+                    f"{f['false_alarm_rate']:.2g} (design {f['false_alarm']:g}), correct isolation "
+                    f"{m['isolation_rate']:.3f} (group {m['group_isolation_rate']:.3f}); RMS |f error| "
+                    f"healthy {m['error_f_healthy']:.3g}, faulty {m['error_f_faulty']:.3g}, reconfigured "
+                    f"{m['error_f_reconfigured']:.3g} m/s^2")
     return "\n".join(lines) + "\n"
 
 
