@@ -141,7 +141,7 @@ def _nlopt_factory(algorithm: str, *, local: bool = False):
             status, msg = _NLOPT_STATUS.get(code, ("solver_error", f"code {code}"))
         except nlopt.RoundoffLimited:
             status, msg = "solver_error", "ROUNDOFF_LIMITED"
-        except (nlopt.ForcedStop, RuntimeError, ValueError) as exc:
+        except Exception as exc:  # noqa: BLE001 - nlopt.runtime_error and friends: a status, not a crash
             status, msg = "solver_error", f"{type(exc).__name__}: {exc}"
         if status == "solver_error":
             x = counter["x"]  # the last point evaluated (NLopt raised instead of returning one)
