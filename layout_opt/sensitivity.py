@@ -581,50 +581,74 @@ def first_order(layout: Layout, model: str, errors: ErrorModel, states: MotionSt
     )
 
 
+def _norm_moments(distribution: str, dim: int, jmax: int) -> np.ndarray:
+    """E[|x|^j], j = 0..jmax, for x in R^dim with i.i.d. unit components (uniform on [-1, 1] or N(0, 1)).
+
+    Normal: |x| is chi with ``dim`` degrees of freedom, E|x|^j = 2^(j/2) Gamma((dim + j)/2) / Gamma(dim/2).
+    Uniform: tensor Gauss-Legendre quadrature (48 nodes per axis; relative error < 1e-6 for odd j,
+    where |x|^j is not smooth at 0), inflated by 1e-5 so that the bound stays a bound.
+    """
+    j = np.arange(jmax + 1)
+    if distribution == "normal":
+        return np.array([2 ** (k / 2) * math.gamma((dim + k) / 2) / math.gamma(dim / 2) for k in j])
+    x, w = np.polynomial.legendre.leggauss(48)
+    grids = np.meshgrid(*([x] * dim), indexing="ij")
+    wts = np.prod(np.meshgrid(*([w / 2] * dim), indexing="ij"), axis=0)
+    r = np.sqrt(sum(g**2 for g in grids))
+    return np.array([float(np.sum(wts * r**k)) for k in j]) * (1 + 1e-5)
+
+
 def first_order_remainder_bound(layout: Layout, model: str, errors: ErrorModel,
                                 states: MotionStates) -> tuple[float, float]:
-    """Rigorous bound on |exact E|e|^2 - first order| for the linear and angular outputs (uniform only).
+    """Rigorous bound on |exact E|e|^2 - first order| for the linear and angular outputs.
 
-    Exact minus first-order reading error, with c = cos theta, s = sin(theta)/theta, |v| = theta,
-    |c - 1| <= theta^2/2, |s - 1| <= theta^2/6, |c|, |s| <= 1::
+    Exact reading error dA = dX + k X_nominal-plus-dX + b with dX = u~.s(r~) - u.s(r); first order
+    dA1 = v.s + u^T G dr + k u.s + b. With c = cos theta, s = sin(theta)/theta, |v| = theta and the
+    pointwise inequalities |c - 1| <= theta^2/2, |s - 1| <= theta^2/6, |c|, |s| <= 1, |v.s| <= theta |s_perp|::
 
-        e_i = (c-1) u.s_i + (s-1) v.s_i + (c-1) u.G dr + s v.G dr + k [c u.s_i + s v.s_i + ...] - k u.s_i
-        |e_i| <= rho_i = t^2/2 |u.s| + t^3/6 |s_perp| + t^2/2 |G^T u| p + t |G| p
-                         + kmax (t^2/2 |u.s| + t |s_perp| + |G^T u| p + t |G| p)
+        |dA - dA1| <= rho = t^2/2 |u.s| + t^3/6 |s_perp| + t^2/2 |G^T u| p + t ||G|| p
+                            + |k| (t^2/2 |u.s| + t |s_perp| + |G^T u| p + t ||G|| p)
 
-    with t = sqrt(2) delta_theta, p = sqrt(3) delta_r (the largest |theta|, |dr|). For the estimate
-    error y = b + D dA1 + D e: |E|y|^2 - FO| <= 2 sqrt(FO R) + R, R = ||D_out||_2^2 sum_i rho_i^2,
-    per state, then averaged over the states.
+    (t = theta, p = |dr|, random). The remainders e_i = dA_i - dA1_i are independent across sensors,
+    so for the estimate error y = b + D dA1 + D e (D the output's rows, M = D^T D)::
+
+        E|D e|^2 <= R = sum_i M_ii E[rho_i^2] + sum_{i != j} |M_ij| E[rho_i] E[rho_j]
+        |E|y|^2 - FO| <= 2 sqrt(FO R) + R          (Cauchy-Schwarz)
+
+    per state, averaged over the states. E[rho], E[rho^2] follow from the moments of theta, |dr|, |k|
+    (:func:`_norm_moments`), so the bound holds for both distributions.
     """
-    if errors.distribution != "uniform":
-        raise ValueError("the remainder bound needs bounded (uniform) errors")
     d6 = _decoder6(layout, model)
-    fo_states = []
-    t = math.sqrt(2.0) * errors.axis
-    p = math.sqrt(3.0) * errors.position
-    km = errors.scale_factor
+    dt, dp, dk = errors.axis, errors.position, errors.scale_factor
+    mt = _norm_moments(errors.distribution, 2, 6) * dt ** np.arange(7)  # E[theta^j]
+    mp = _norm_moments(errors.distribution, 3, 2) * dp ** np.arange(3)  # E[|dr|^j]
+    mk = _norm_moments(errors.distribution, 1, 2) * dk ** np.arange(3)  # E[|k|^j]
     g = states.rate_matrices()
-    out = np.zeros(2)
     u = layout.axes
-    nd = (np.linalg.norm(d6[:3], 2) ** 2, np.linalg.norm(d6[3:], 2) ** 2)
     w_all = _reading_variance(layout, errors, states)
     a0 = nominal_readings(layout, states) - _known_rate_terms(layout, model, states)
     b = a0 @ d6.T - states.truth()
+    out = np.zeros(2)
     for s in range(states.n):
         field = specific_force_field(layout.positions, states.specific_force[s],
                                      states.angular_acceleration[s], states.angular_velocity[s])
         us = np.abs(np.einsum("ij,ij->i", u, field))
         sperp = np.sqrt(np.maximum(np.einsum("ij,ij->i", field, field) - us**2, 0.0))
         gtu = np.linalg.norm(u @ g[s], axis=1)
-        gn = np.linalg.norm(g[s], 2)
-        rho = (t**2 / 2 * us + t**3 / 6 * sperp + t**2 / 2 * gtu * p + t * gn * p
-               + km * (t**2 / 2 * us + t * sperp + gtu * p + t * gn * p))
-        r2 = float(np.sum(rho**2))
+        gn = float(np.linalg.norm(g[s], 2))
+        # rho_i = sum_m coef_m(i) theta^a p^b |k|^c
+        terms = [(us / 2, (2, 0, 0)), (sperp / 6, (3, 0, 0)), (gtu / 2, (2, 1, 0)), (np.full(layout.n, gn), (1, 1, 0)),
+                 (us / 2, (2, 0, 1)), (sperp, (1, 0, 1)), (gtu, (0, 1, 1)), (np.full(layout.n, gn), (1, 1, 1))]
+        m1 = sum(c * mt[a] * mp[bb] * mk[cc] for c, (a, bb, cc) in terms)
+        m2 = sum(c1 * c2 * mt[a1 + a2] * mp[b1 + b2] * mk[k1 + k2]
+                 for c1, (a1, b1, k1) in terms for c2, (a2, b2, k2) in terms)
         for j, rows in enumerate((slice(0, 3), slice(3, 6))):
-            fo = float(np.sum((d6[rows] ** 2) @ w_all[s]) + np.sum(b[s, rows] ** 2))
-            rr = nd[j] * r2
+            dm = d6[rows]
+            mm = dm.T @ dm
+            off = np.abs(mm - np.diag(np.diag(mm)))
+            rr = float(np.diag(mm) @ m2 + m1 @ off @ m1)
+            fo = float(np.sum((dm**2) @ w_all[s]) + np.sum(b[s, rows] ** 2))
             out[j] += 2 * math.sqrt(fo * rr) + rr
-        fo_states.append(s)
     out /= states.n
     return float(out[0]), float(out[1])
 
@@ -849,13 +873,16 @@ def _sx_frame(r, u):
     return t1, _sx_cross(u, t1)
 
 
-def sensitivity_function(n: int, size: float, model: str | None, spec):
+def sensitivity_function(n: int, size: float, model: str | None, spec, *, ridge: float = 0.0):
     """The installation-error objective as a :class:`casadi.Function` built in SX (exact derivatives).
 
     ``f(positions (N, 3) [m], axes (N, 3)) -> (mse_linear [m^2/s^4], mse_angular_a2 [m^2/s^4])`` where
     mse_angular_a2 = a^2 E|e_alpha|^2 (a = ``size``), both means over the setup's motion states.
     Axes are normalised inside. The decoder is D = solve(H^T H, H^T) with H scaled by 1/a (requires
-    full column rank). ``spec`` is a :class:`SensitivitySetup` (or anything with ``to_setup()``, e.g.
+    full column rank; ``ridge`` > 0 solves (H^T H + ridge diag(0_6, I)) instead, i.e. regularises the
+    nuisance block only, which keeps the (f, alpha) rows finite where the rate terms are not all
+    identifiable, e.g. models 11/12 on the paper's symmetric layout; their error is O(ridge)).
+    ``spec`` is a :class:`SensitivitySetup` (or anything with ``to_setup()``, e.g.
     the YAML spec); ``model=None`` takes the setup's model.
 
     method "analytic": the first-order closed form with state moments Z, Gamma (module docstring),
@@ -893,7 +920,9 @@ def sensitivity_function(n: int, size: float, model: str | None, spec):
         rs.append(r)
         us.append(u)
     h = ca.vertcat(*rows_h)  # (N, p) scaled
-    dsc = ca.solve(h.T @ h, h.T)  # (p, N), scaled unknowns
+    reg = np.zeros(6 + len(nuis))
+    reg[6:] = float(ridge)
+    dsc = ca.solve(h.T @ h + ca.diag(ca.DM(reg)), h.T)  # (p, N), scaled unknowns
     d6 = ca.vertcat(dsc[0:3, :], dsc[3:6, :] / a)  # physical f, alpha rows
 
     # E: extracts (f, alpha) from z; alpha_x = (G21 - G12)/2, ... with vec index 3 + 3 j + c = G[c, j]
