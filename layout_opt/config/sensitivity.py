@@ -155,14 +155,20 @@ class SensitivitySpec(BaseModel):
     seed: int = Field(default=0, ge=0)
     gravity: bool = False
     gravity_direction: Any = (0.0, 0.0, 1.0)
-    excitation: list[ExcitationSpec] = Field(default_factory=lambda: [ExcitationSpec(sinusoid=SinusoidSpec())],
-                                             min_length=1)
+    excitation: list[ExcitationSpec] = Field(default_factory=lambda: [ExcitationSpec(sinusoid=SinusoidSpec())])
     objective: ObjectiveSpec = Field(default_factory=ObjectiveSpec)
 
     @field_validator("model", mode="before")
     @classmethod
     def _model(cls, v: Any) -> Any:
         return str(v) if isinstance(v, int) and not isinstance(v, bool) else v
+
+    @field_validator("excitation", mode="before")
+    @classmethod
+    def _exc(cls, v: Any) -> Any:
+        if isinstance(v, list) and not v:
+            raise ValueError("expected a non-empty list of excitation entries (constant states or sinusoid: {...})")
+        return v
 
     @field_validator("position_error", mode="before")
     @classmethod
@@ -226,7 +232,12 @@ def sensitivity_from_mapping(section: Any, *, file: str | None = None) -> Sensit
     """Validate a ``sensitivity:`` mapping; :class:`InputError` naming ``sensitivity.<key path>``."""
     if section is None:
         section = {}
-    return validate_model(SensitivitySpec, section, file=file, prefix=("sensitivity",))
+    try:  # validated without the prefix (so unknown-key messages list the allowed keys), then prefixed
+        return validate_model(SensitivitySpec, section, file=file)
+    except InputError as err:
+        key = "sensitivity" if err.key in (None, "(top level)") else "sensitivity" + (
+            "" if err.key.startswith("[") else ".") + err.key
+        raise InputError(err.message, file=err.file, key=key) from None
 
 
 def load_sensitivity_section(path: str | Path) -> SensitivitySpec:
