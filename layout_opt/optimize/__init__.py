@@ -84,12 +84,13 @@ def optimize(
     layout = None
     if best is not None:
         piece = next(p for p in problem.subproblems() if p.label == best.piece)
-        layout = piece.param.layout(
-            np.asarray(best.theta), name=problem.name,
-            meta={"description": f"best of {len(done)} starts of layout-opt optimize ({solver}, seed {seed})",
-                  "source": f"layout-opt optimize, problem {problem.name}",
-                  "status": "optimised"},
-        )
+        meta = {"description": f"best of {len(done)} starts of layout-opt optimize ({solver}, seed {seed})",
+                "source": f"layout-opt optimize, problem {problem.name}",
+                "status": "optimised"}
+        m = {"single": 1, "dual": 2, "triaxial": 3}[problem.units]
+        if m > 1:  # the layout file's unit grouping: consecutive sensors share a part
+            meta["units"] = [[f"A{i + 1}" for i in range(k, k + m)] for k in range(0, problem.n, m)]
+        layout = piece.param.layout(np.asarray(best.theta), name=problem.name, meta=meta)
     bound = problem.bound()
     bound = bound if math.isfinite(bound) else None
     gap = None if best is None or bound is None else best.objective - bound

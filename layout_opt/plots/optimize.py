@@ -47,37 +47,50 @@ def layout_figure(layout, *, title: str = "", arrow: float = 0.45) -> Figure:
 
 
 def starts_figure(result) -> Figure:
-    """Objective value reached by every start (sorted), coloured by status, with the closed-form bound.
+    """Objective value reached by every start (sorted), coloured by status, with the closed-form bound;
+    right panel: the gap to the bound on a log scale (floored at 1e-16).
 
     ``result`` is an :class:`~layout_opt.optimize.OptimizeResult`.
     """
-    fig = new_figure(7.0, 4.2)
-    ax = fig.add_subplot(1, 1, 1)
-    starts = sorted(result.starts, key=lambda s: (s.objective if math.isfinite(s.objective) else math.inf))
+    from matplotlib.ticker import MaxNLocator
+
+    fig = new_figure(10.0, 4.2)
+    ax, ax2 = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
+    starts = sorted(result.starts, key=lambda s: s.objective)
     xs = np.arange(1, len(starts) + 1)
     finite = [s.objective for s in starts if math.isfinite(s.objective)]
     top = max(finite) if finite else 1.0
     for status, colour in _STATUS_COLOURS.items():
         sel = [(x, s.objective if math.isfinite(s.objective) else top) for x, s in zip(xs, starts, strict=True)
                if s.status == status]
-        if sel:
-            ax.scatter([p[0] for p in sel], [p[1] for p in sel], color=colour, s=28, label=status, zorder=3)
+        if not sel:
+            continue
+        ax.scatter([p[0] for p in sel], [p[1] for p in sel], color=colour, s=28, label=status, zorder=3)
+        if result.bound is not None:
+            gaps = [max(v - result.bound, 1e-16) for _, v in sel]
+            ax2.scatter([p[0] for p in sel], gaps, color=colour, s=28, label=status, zorder=3)
+    prob = result.problem
     if result.bound is not None:
         ax.axhline(result.bound, color="k", linestyle="--", linewidth=1,
                    label=f"closed-form bound {result.bound:.6f}")
-    prob = result.problem
-    ok = result.success_count
-    ax.set_xlabel("start (sorted by objective)")
-    ax.set_ylabel(f"{prob.objective_name} (model {prob.model})")
-    ax.set_title(
-        f"{prob.name}: {result.solver}, {len(result.starts)} starts (seed {result.seed}); "
-        f"{ok} reach the bound within {prob.certify_tol:g}" + (" [partial]" if result.partial else ""),
-        fontsize=9,
-    )
+        ax2.axhline(prob.certify_tol, color="tab:green", linestyle=":", linewidth=1.2,
+                    label=f"certificate tolerance {prob.certify_tol:g}")
+        ax2.set_yscale("log")
+        ax2.set_ylabel("objective - bound (floored at 1e-16)")
     if finite and max(finite) - min(finite) < 1e-9:
         lo = min(finite)
         ax.set_ylim(lo - 1e-3 * max(1.0, abs(lo)), lo + 1e-3 * max(1.0, abs(lo)))
         ax.ticklabel_format(axis="y", useOffset=False)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    for a in (ax, ax2):
+        a.set_xlabel("start (sorted by objective)")
+        a.xaxis.set_major_locator(MaxNLocator(integer=True))
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=8, loc="best")
+    ax.set_ylabel(f"{prob.objective_name} (model {prob.model})")
+    fig.suptitle(
+        f"{prob.name}: {result.solver}, {len(result.starts)} starts (seed {result.seed}); "
+        f"{result.success_count} reach the bound within {prob.certify_tol:g}"
+        + (" [partial]" if result.partial else ""),
+        fontsize=10,
+    )
     return fig
