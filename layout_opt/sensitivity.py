@@ -300,13 +300,15 @@ def tangent_frame(positions: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, 
     return t1, t2
 
 
-def _cos_sinc(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _cos_sinc(q: np.ndarray, qmax: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """cos(sqrt(q)) and sin(sqrt(q))/sqrt(q) for q = theta^2 >= 0 to double precision.
 
     Small angles (max q <= 1, the usual case) use the Taylor series in q with enough terms that the
     first omitted one, q^(m+1)/(2m+2)!, is below 1e-17 (no sqrt, sin, cos); otherwise numpy's trig.
+    ``qmax`` is an upper bound of q when known (bounded draws), else computed.
     """
-    qmax = float(np.max(q)) if q.size else 0.0
+    if qmax is None:
+        qmax = float(np.max(q)) if q.size else 0.0
     if qmax > 1.0:
         th = np.sqrt(q)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -702,6 +704,7 @@ class _MCKernel:
             self.b_scale, self.b_off = errors.bias, 0.0
         self.w = np.ascontiguousarray(w)
         self.e = np.ascontiguousarray(e)
+        self.qmax = 2.0 * errors.axis**2 if self.uniform else None  # theta^2 <= 2 delta^2 (uniform)
 
     def draw(self, gen: np.random.Generator, buf: np.ndarray) -> np.ndarray:
         """Raw unit draws into ``buf`` (N, C, Kc): uniform [0, 1) or standard normal."""
@@ -720,7 +723,9 @@ class _MCKernel:
         if self.a_off:
             al += self.a_off
             be += self.a_off
-        c, s = _cos_sinc(al * al + be * be)
+        q = al * al
+        q += be * be
+        c, s = _cos_sinc(q, self.qmax)
         al *= s  # s alpha
         be *= s  # s beta
         p = np.matmul(self.w, x[:, 0:3, :])  # (N, 3 S, Kc)

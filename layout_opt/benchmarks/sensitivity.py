@@ -15,6 +15,7 @@ Figures are sensor-samples per second per motion state (K N S / t). Targets from
 from __future__ import annotations
 
 import math
+import os
 import time
 
 import numpy as np
@@ -117,15 +118,17 @@ def run_mc_benchmark(*, quick: bool = False) -> dict:
     errors = ErrorModel()  # the paper's: 1 mm, 0.01 rad, uniform
     states = _state()
     model = "9"
-    repeats = 2 if quick else 3
+    repeats = 2 if quick else 7
     out: dict = {"seed": _SEED, "model": model, "states": states.n, "distribution": errors.distribution,
                  "quick": bool(quick), "unit": "sensor-samples per second per motion state", "layouts": {}}
     for n, layout in benchmark_layouts().items():
         k = (20000 if n == 12 else 4000) if quick else (400000 if n == 12 else 50000)
         k_loop = 300 if quick else 3000
-        t_mc = _best(lambda layout=layout, k=k: monte_carlo(layout, model, errors, states, samples=k, rng=1),
-                     repeats)
-        t_floor = _best(lambda layout=layout, k=k: _floor(layout, errors, states, k, 1), repeats)
+        t_mc = t_floor = math.inf
+        for _ in range(repeats):  # interleaved, best of each: the machine is shared
+            t_mc = min(t_mc, _best(lambda layout=layout, k=k: monte_carlo(layout, model, errors, states,
+                                                                          samples=k, rng=1), 1))
+            t_floor = min(t_floor, _best(lambda layout=layout, k=k: _floor(layout, errors, states, k, 1), 1))
         t_loop = _best(lambda layout=layout, kl=k_loop: _loop_mc(layout, model, errors, states, kl, 1), 1)
         per_mc = t_mc / k
         per_loop = t_loop / k_loop
@@ -161,9 +164,14 @@ def run_mc_benchmark(*, quick: bool = False) -> dict:
     out["mc_over_floor_n96"] = out["layouts"]["96"]["over_floor"]
     out["targets"] = {"speedup_vs_loop": 50.0, "over_floor": 3.0, "rate": 5e6}
     out["targets_met"] = {
-        "speedup_vs_loop": bool(min(v["speedup_vs_loop"] for v in out["layouts"].values()) >= 50),
-        "over_floor": bool(max(v["over_floor"] for v in out["layouts"].values()) <= 3),
-        "rate": bool(min(v["vectorised_rate"] for v in out["layouts"].values()) >= 5e6),
+        n: {"speedup_vs_loop": bool(v["speedup_vs_loop"] >= 50), "over_floor": bool(v["over_floor"] <= 3),
+            "rate": bool(v["vectorised_rate"] >= 5e6)}
+        for n, v in out["layouts"].items()
     }
+    try:  # the machine is shared: the load says how much to trust the timings
+        out["load_average_1min"] = os.getloadavg()[0]
+    except OSError:  # pragma: no cover
+        out["load_average_1min"] = None
+    out["cpu_count"] = os.cpu_count()
     _ = _known_rate_terms  # (imported for readers: model 6 subtracts these before decoding)
     return out
