@@ -79,6 +79,7 @@ __all__ = [
     "first_order",
     "first_order_remainder_bound",
     "sensitivity_function",
+    "sensitivity_objective",
 ]
 
 GRAVITY = 9.81  # [m/s^2], the issue's value
@@ -994,3 +995,22 @@ def sensitivity_function(n: int, size: float, model: str | None, spec, *, ridge:
         f"sensitivity_{setup.method}_m{model}", [pos, ax], [mse_l, a**2 * mse_a],
         ["positions", "axes"], ["mse_linear", "mse_angular_a2"],
     )
+
+
+def sensitivity_objective(n: int, size: float, model: str | None, spec, *, ridge: float = 0.0):
+    """The scalar objective ``f(positions, axes) -> w_l E|e_f|^2 + w_a a^2 E|e_alpha|^2`` [m^2/s^4].
+
+    The weights (w_l, w_a) are the setup's ``weights`` (YAML ``sensitivity.objective.weights``); its
+    square root is a combined RMS in m/s^2 (the angular part as the tangential acceleration error at
+    radius a). Built on :func:`sensitivity_function` (same method, same exact derivatives).
+    """
+    import casadi as ca
+
+    setup = spec.to_setup() if hasattr(spec, "to_setup") else spec
+    f = sensitivity_function(n, size, model, setup, ridge=ridge)
+    pos = ca.SX.sym("positions", int(n), 3)
+    ax = ca.SX.sym("axes", int(n), 3)
+    lin, ang = f(pos, ax)
+    wl, wa = setup.weights
+    return ca.Function("sensitivity_objective", [pos, ax], [wl * lin + wa * ang], ["positions", "axes"],
+                       ["objective"])

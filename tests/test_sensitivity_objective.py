@@ -138,3 +138,17 @@ def test_bad_arguments():
         SensitivitySetup(ERR, STATES, method="exact")
     with pytest.raises(ValueError, match="unknown model '7'"):
         SensitivitySetup(ERR, STATES, model="7")
+
+
+def test_scalar_objective_uses_the_yaml_weights():
+    from layout_opt.config.sensitivity import sensitivity_from_mapping
+    from layout_opt.sensitivity import sensitivity_function, sensitivity_objective
+
+    spec = sensitivity_from_mapping({"excitation": [{"sinusoid": {"steps": 8}}], "gravity": True,
+                                     "objective": {"weights": {"linear": 2.0, "angular": 0.5}}})
+    lay = _perturbed(WANG, 8)
+    lin, ang = (float(v) for v in sensitivity_function(12, 0.035, None, spec)(lay.positions, lay.axes))
+    obj = float(sensitivity_objective(12, 0.035, None, spec)(lay.positions, lay.axes))
+    assert obj == pytest.approx(2.0 * lin + 0.5 * ang, rel=1e-12)
+    fo = first_order(lay, "9", spec.error_model(), spec.states())
+    assert obj == pytest.approx(2.0 * fo.mse_linear + 0.5 * 0.035**2 * fo.mse_angular, rel=1e-9)

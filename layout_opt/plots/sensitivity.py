@@ -43,7 +43,7 @@ def slices_figure(
     vmax = float(np.max(np.abs(vals))) or 1.0
     norm = dict(vmin=-vmax, vmax=vmax) if symmetric else dict(vmin=float(vals.min()), vmax=float(vals.max()))
     cmap = "RdBu_r" if symmetric else "viridis"
-    axes = fig.subplots(nr, nc, squeeze=False)
+    axes = fig.subplots(nr, nc, squeeze=False, gridspec_kw={"wspace": 0.15, "hspace": 0.35})
     im = None
     for i, row in enumerate(panels):
         for j in range(nc):
@@ -57,8 +57,11 @@ def slices_figure(
             ax.set_xlabel(xlabel)
             if j == 0:
                 ax.set_ylabel((row_labels[i] + "\n" if row_labels else "") + ylabel)
+            else:
+                ax.tick_params(labelleft=False)
             ax.set_aspect("equal")
-            ax.locator_params(nbins=5)
+            ax.set_xticks(np.linspace(float(np.min(x)), float(np.max(x)), 3))
+            ax.set_yticks(np.linspace(float(np.min(y)), float(np.max(y)), 5))
     cb = fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.85)
     cb.set_label(colorbar_label)
     fig.suptitle(title, fontsize=11)
