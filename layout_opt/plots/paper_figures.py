@@ -204,6 +204,17 @@ def _validity(layout, out: Path, meta: dict) -> Path:
     return save_figure(fig, out / "sensitivity_first_order_validity.png")
 
 
+def _rounded(obj):
+    """Floats to 6 significant digits (the JSON is compared when results are regenerated)."""
+    if isinstance(obj, float):
+        return float(f"{obj:.6g}")
+    if isinstance(obj, dict):
+        return {k: _rounded(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_rounded(v) for v in obj]
+    return obj
+
+
 def write_paper_figures(out_dir: Path) -> list[Path]:
     """Draw the paper's Fig. 2-6 reproductions into ``out_dir``; returns the written paths."""
     out = Path(out_dir)
@@ -221,6 +232,6 @@ def write_paper_figures(out_dir: Path) -> list[Path]:
                                title_name="wang-edges-12 (a GUESS of ref. [20]'s layout)"))
     paths.append(_validity(paper, out, meta))
     js = out / "paper_figures.json"
-    js.write_text(json.dumps(meta, indent=2) + "\n", encoding="utf-8")
+    js.write_text(json.dumps(_rounded(meta), indent=2) + "\n", encoding="utf-8")
     paths.append(js)
     return paths
