@@ -777,29 +777,44 @@ def monte_carlo(layout: Layout, model: str, errors: ErrorModel, states: MotionSt
     ker = _MCKernel(layout, model, errors, states)
     kc = int(chunk) if chunk else _chunk_size(layout.n, states.n)
     buf = np.empty((layout.n, ker.ncomp, kc))
-    per_sample = np.empty((samples, 6))  # mean over states of e_j^2
+    # running mean and sum of squared deviations of 8 per-sample figures (6 unknowns, linear, angular),
+    # merged block by block (Chan et al.): O(block) memory, no large temporaries
+    vals = np.empty((8, kc))
+    mean = np.zeros(8)
+    m2 = np.zeros(8)
     done = 0
     while done < samples:
         m = min(kc, samples - done)
-        if m < kc:  # last, shorter block: a fresh contiguous buffer
+        if m < kc:  # last, shorter block: fresh contiguous buffers
             buf = np.empty((layout.n, ker.ncomp, m))
+            vals = np.empty((8, m))
         e = ker.errors_of(ker.draw(gen, buf))
-        per_sample[done:done + m] = np.einsum("jsk,jsk->kj", e, e) / states.n
-        done += m
-    lin = per_sample[:, :3].sum(axis=1)
-    ang = per_sample[:, 3:].sum(axis=1)
-    sq = math.sqrt(samples)
+        np.einsum("jsk,jsk->jk", e, e, out=vals[:6])
+        vals[:6] /= states.n  # mean over states
+        np.add(vals[0] + vals[1], vals[2], out=vals[6])
+        np.add(vals[3] + vals[4], vals[5], out=vals[7])
+        mu_b = vals.mean(axis=1)
+        d = vals - mu_b[:, None]
+        m2_b = np.einsum("jk,jk->j", d, d)
+        delta = mu_b - mean
+        tot = done + m
+        mean += delta * (m / tot)
+        m2 += m2_b + delta**2 * (done * m / tot)
+        done = tot
+    se = np.sqrt(m2 / (samples - 1) / samples)
+    ml, sl, ma, sa = float(mean[6]), float(se[6]), float(mean[7]), float(se[7])
+    comp = [(float(mean[j]), float(se[j])) for j in range(6)]
     return MonteCarloResult(
         model=str(model),
         samples=samples,
         states=states.n,
         seed=rng if isinstance(rng, (int, np.integer)) or rng is None else "generator",
-        mse_linear=float(lin.mean()),
-        mse_linear_se=float(lin.std(ddof=1) / sq),
-        mse_angular=float(ang.mean()),
-        mse_angular_se=float(ang.std(ddof=1) / sq),
-        component_mse=tuple(float(x) for x in per_sample.mean(axis=0)),
-        component_mse_se=tuple(float(x) for x in per_sample.std(axis=0, ddof=1) / sq),
+        mse_linear=ml,
+        mse_linear_se=sl,
+        mse_angular=ma,
+        mse_angular_se=sa,
+        component_mse=tuple(c[0] for c in comp),
+        component_mse_se=tuple(c[1] for c in comp),
         seconds=time.perf_counter() - t0,
         errors=errors,
     )

@@ -345,3 +345,21 @@ def test_gravity_makes_the_axis_error_dominate():
 def test_monte_carlo_rejects_too_few_samples():
     with pytest.raises(ValueError, match="samples must be >= 2"):
         monte_carlo(PAPER, "9", ErrorModel(), _state_sets()["constant"], samples=1)
+
+
+def test_streamed_statistics_equal_the_direct_ones_on_the_same_draws():
+    """Block-merged mean / standard error == numpy's on the per-sample values (last block shorter)."""
+    sts = with_gravity(sinusoidal_states(steps=7))
+    err = ErrorModel(distribution="normal")
+    r = monte_carlo(WANG, "9", err, sts, samples=3001, rng=1, chunk=200)
+    gen, ker, vals, done = np.random.default_rng(1), _MCKernel(WANG, "9", err, sts), [], 0
+    while done < 3001:
+        m = min(200, 3001 - done)
+        e = ker.errors_of(ker.draw(gen, np.empty((WANG.n, 5, m))))
+        vals.append(np.einsum("jsk,jsk->kj", e, e) / sts.n)
+        done += m
+    v = np.concatenate(vals)
+    for got, x in ((r.mse_linear, v[:, :3].sum(1)), (r.mse_angular, v[:, 3:].sum(1))):
+        assert got == pytest.approx(x.mean(), rel=1e-12)
+    assert r.mse_angular_se == pytest.approx(v[:, 3:].sum(1).std(ddof=1) / math.sqrt(3001), rel=1e-10)
+    np.testing.assert_allclose(r.component_mse_se, v.std(axis=0, ddof=1) / math.sqrt(3001), rtol=1e-10)
