@@ -312,3 +312,25 @@ def test_cli_interrupt_writes_partial_result(tmp_path, capsys, monkeypatch):
     data = json.loads((out / "result.json").read_text())
     assert data["partial"] is True and len(data["starts"]) == 2 and data["finished_starts"] == 2
     assert "partial result" in capsys.readouterr().err
+
+
+def test_budget_exhaustion_is_a_status():
+    res = optimize(_paper_problem("6"), solver="ipopt", options={"max_iter": 1}, starts=1, seed=0)
+    assert res.starts[0].status == "max_iterations" and "Maximum_Iterations_Exceeded" in res.starts[0].message
+    res = optimize(_paper_problem("6"), solver="nlopt:LD_MMA", options={"maxeval": 3}, starts=1, seed=0)
+    assert res.starts[0].status == "max_iterations" and "MAXEVAL_REACHED" in res.starts[0].message
+    assert not res.certified
+
+
+def test_creeping_model12_optimum_is_flagged_not_certified():
+    """Model 12 with free axes: the bound sqrt(1.5) is approached only as u.r -> 0, where the squared-rate
+    columns lose rank; the result must say so rather than report the ill-conditioned point as an optimum."""
+    p = DesignProblem(name="m12", n=12, size=0.035, units="single", axes="free", model="12")
+    res = optimize(p, options={"max_iter": 150}, starts=1, seed=0)
+    assert res.degenerate and not res.certified
+    assert res.best.nuisance_rcond < 1e-3
+    assert any("nearly rank-deficient" in n for n in res.notes)
+    # triads are well conditioned under model 12 and reach their own bound sqrt(22.5/12)
+    t = optimize(DesignProblem(name="t12", n=12, size=0.035, units="triaxial", axes="free", model="12"),
+                 starts=2, seed=0)
+    assert not t.degenerate and t.certified and t.best.objective == pytest.approx(math.sqrt(22.5 / 12), abs=1e-6)

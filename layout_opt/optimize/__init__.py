@@ -19,7 +19,7 @@ from ..model import Layout
 from ..problem import DesignProblem, SubProblem
 from ..symbolic import compile_problem
 from .multistart import piece_point, run_starts, start_seeds
-from .results import STATUSES, LocalResult, OptimizeResult, StartResult
+from .results import NUISANCE_RCOND, STATUSES, LocalResult, OptimizeResult, StartResult
 from .solvers import SOLVERS, check_options, get_solver, solver_versions
 
 __all__ = [
@@ -94,12 +94,21 @@ def optimize(
     bound = problem.bound()
     bound = bound if math.isfinite(bound) else None
     gap = None if best is None or bound is None else best.objective - bound
-    certified = bool(gap is not None and gap <= problem.certify_tol)
+    notes = list(problem.notes)
+    degenerate = bool(best is not None and best.nuisance_rcond < NUISANCE_RCOND)
+    if degenerate:
+        notes.append(
+            f"the best layout's nuisance block Q of model {problem.model} is nearly rank-deficient "
+            f"(s_min/s_max = {best.nuisance_rcond:.3g} < {NUISANCE_RCOND:g}): the effective index is creeping "
+            "towards an infimum where Q loses rank (model 12: axes tending to u.r = 0), where it jumps; the "
+            "value is not an attained, well-conditioned optimum and is not certified"
+        )
+    certified = bool(gap is not None and gap <= problem.certify_tol and not degenerate)
     return OptimizeResult(
         problem=problem, solver=solver, options=opts, seed=int(seed), n_starts=int(starts),
         starts=tuple(done), best=best, best_layout=layout, bound=bound, certified=certified, gap=gap,
         partial=interrupted, workers=int(workers), time_s=elapsed, versions=solver_versions(),
-        notes=problem.notes,
+        notes=tuple(notes), degenerate=degenerate,
     )
 
 

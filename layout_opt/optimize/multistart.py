@@ -44,6 +44,11 @@ def piece_point(problem, piece, theta: np.ndarray) -> dict:
     layout = piece.param.layout(th)
     rep = evaluate_model(layout, problem.model)  # independent numpy evaluation of the reported indices
     ind = {"p_gdop": rep.indices.p_gdop, "w_gdop": rep.indices.w_gdop, "gdop": rep.indices.gdop}
+    # conditioning of the nuisance block that was compiled (model 11's for model 12 with tangent axes,
+    # whose Q12 is rank-deficient by construction and is reported as such in the problem's notes)
+    rep_c = rep if piece.model == problem.model else evaluate_model(layout, piece.model)
+    sv = rep_c.nuisance_singular_values
+    rcond = float(sv[-1] / sv[0]) if sv and sv[0] > 0 else (1.0 if not sv else 0.0)
     return {
         "theta": th,
         "traces_objective": fun,
@@ -52,6 +57,7 @@ def piece_point(problem, piece, theta: np.ndarray) -> dict:
         "indices": ind,
         "objective": problem.value_of(ind),
         "layout": layout,
+        "nuisance_rcond": rcond,
     }
 
 
@@ -90,6 +96,7 @@ def run_start(problem, solver: str, options: dict, seed: int, index: int) -> Sta
         indices=pt["indices"], piece=piece.label, theta=tuple(float(v) for v in pt["theta"]),
         grad_norm=pt["grad_norm"], max_violation=pt["max_violation"], pieces_solved=solved,
         pieces_pruned=pruned, iterations=iters, evaluations=evals, time_s=time.perf_counter() - t0,
+        nuisance_rcond=pt["nuisance_rcond"],
     )
 
 

@@ -5,13 +5,15 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["STATUSES", "LocalResult", "StartResult", "OptimizeResult"]
+__all__ = ["STATUSES", "NUISANCE_RCOND", "LocalResult", "StartResult", "OptimizeResult"]
 
 # converged      : the solver reports convergence (KKT to its tolerance)
 # max_iterations : an iteration / evaluation / time budget ran out
 # infeasible     : the solver reports infeasibility, or the final point violates a constraint
 # solver_error   : anything else the solver reports (its own message is kept)
 STATUSES = ("converged", "max_iterations", "infeasible", "solver_error")
+
+NUISANCE_RCOND = 1e-3  # s_min / s_max of Q below this: the nuisance block is (nearly) losing rank
 
 
 @dataclass(frozen=True)
@@ -58,6 +60,10 @@ class StartResult:
         Largest constraint value c(theta) (<= 0 feasible; 0 without constraints).
     pieces_solved, pieces_pruned : int
         Model 9: face patterns solved and pruned by their exact floors.
+    nuisance_rcond : float
+        s_min / s_max of the nuisance block Q at the end point (1 for model 6): near 0, the model's
+        effective index is approaching a point where Q loses rank (a discontinuity, see
+        :mod:`layout_opt.model.indices`), so the value is an infimum being crept towards.
     iterations, evaluations : int
     time_s : float
     """
@@ -77,6 +83,7 @@ class StartResult:
     iterations: int
     evaluations: int
     time_s: float
+    nuisance_rcond: float = 1.0
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -91,6 +98,7 @@ class StartResult:
             "max_violation": self.max_violation,
             "pieces_solved": self.pieces_solved,
             "pieces_pruned": self.pieces_pruned,
+            "nuisance_rcond": self.nuisance_rcond,
             "iterations": self.iterations,
             "evaluations": self.evaluations,
             "time_s": self.time_s,
@@ -104,6 +112,9 @@ class OptimizeResult:
     ``best`` is None when no start produced a finite feasible value. ``certified`` is True when the
     best value is within ``problem.certify_tol`` of the closed-form ``bound`` (a global optimum);
     ``gap`` is best - bound otherwise. ``partial`` marks an interrupted run (finished starts only).
+    ``degenerate`` is True when the best layout's nuisance block is nearly rank-deficient
+    (``nuisance_rcond`` below :data:`NUISANCE_RCOND`): the value is then an infimum approached by
+    ill-conditioned layouts, never certified, and ``notes`` says so.
     """
 
     problem: Any
@@ -122,6 +133,7 @@ class OptimizeResult:
     time_s: float
     versions: dict[str, str]
     notes: tuple[str, ...] = field(default=())
+    degenerate: bool = False
 
     @property
     def success_count(self) -> int:

@@ -58,6 +58,7 @@ def result_dict(result: OptimizeResult, *, references: list[dict] | None = None)
         "bound": result.bound,
         "bound_indices": prob.bound_indices(),
         "certified": result.certified,
+        "degenerate": result.degenerate,
         "certify_tol": prob.certify_tol,
         "gap": result.gap,
         "reached_bound": result.success_count,
