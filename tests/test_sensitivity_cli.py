@@ -180,7 +180,9 @@ def test_paper_figures_are_written(tmp_path):
     assert meta["seed"] == SEED
     assert meta["fig2"]["max_abs_error"] == pytest.approx(0.01)  # |u.(alpha x dr)| <= 5 * 2 * 1 mm
     # the paper's reading of Fig. 5/6: angular error dominates; its layout beats the reference one
-    assert meta["fig6"]["rms"]["both errors"]["rms_angular"] > 0
+    ex = meta["expected_rms_first_order"]
+    for g in ("gravity_off", "gravity_on"):  # the paper's claim of Fig. 6, in expectation
+        assert ex["paper-spherical-12"][g]["rms_angular"] < ex["wang-edges-12"][g]["rms_angular"]
     v = meta["first_order_validity"]
     assert abs(v["angular_mc_rms"][0] / v["angular_first_order_rms"][0] - 1) < 0.03
 

@@ -119,6 +119,11 @@ def _realisation(n: int) -> Installation:
     return draw_installation(ErrorModel(), n, 1, SEED)
 
 
+def _one_period(grav: bool) -> MotionStates:
+    st = sinusoidal_states()
+    return with_gravity(st) if grav else st
+
+
 def _time_states(grav: bool) -> MotionStates:
     st = sinusoidal_states(duration=2.0, steps=401, endpoint=True)
     return with_gravity(st) if grav else st
@@ -231,6 +236,13 @@ def write_paper_figures(out_dir: Path) -> list[Path]:
         paths.append(_six_axis(wang, out, meta, fig_no=6, grav=grav, key="fig6" + ("_gravity" if grav else ""),
                                title_name="wang-edges-12 (a GUESS of ref. [20]'s layout)"))
     paths.append(_validity(paper, out, meta))
+    # one realisation is anecdotal: the expected (first-order) RMS over the error distribution compares
+    meta["expected_rms_first_order"] = {
+        lay.name: {("gravity_on" if g else "gravity_off"): {
+            "rms_linear": first_order(lay, MODEL, ErrorModel(), _one_period(g)).rms_linear,
+            "rms_angular": first_order(lay, MODEL, ErrorModel(), _one_period(g)).rms_angular}
+            for g in (False, True)}
+        for lay in (paper, wang)}
     js = out / "paper_figures.json"
     js.write_text(json.dumps(_rounded(meta), indent=2) + "\n", encoding="utf-8")
     paths.append(js)
