@@ -363,3 +363,15 @@ def test_streamed_statistics_equal_the_direct_ones_on_the_same_draws():
         assert got == pytest.approx(x.mean(), rel=1e-12)
     assert r.mse_angular_se == pytest.approx(v[:, 3:].sum(1).std(ddof=1) / math.sqrt(3001), rel=1e-10)
     np.testing.assert_allclose(r.component_mse_se, v.std(axis=0, ddof=1) / math.sqrt(3001), rtol=1e-10)
+
+
+@pytest.mark.parametrize("states", ["sinusoid", "sinusoid+g"])
+def test_remainder_bound_holds_for_normal_errors(states):
+    sts = _state_sets()[states]
+    err = ErrorModel(distribution="normal", scale_factor=1e-3)
+    mc = monte_carlo(WANG, "9", err, sts, samples=20000, rng=12)
+    fo = first_order(WANG, "9", err, sts)
+    bl, ba = first_order_remainder_bound(WANG, "9", err, sts)
+    assert abs(mc.mse_linear - fo.mse_linear) <= 3 * mc.mse_linear_se + bl
+    assert abs(mc.mse_angular - fo.mse_angular) <= 3 * mc.mse_angular_se + ba
+    assert bl < 0.2 * fo.mse_linear and ba < 0.2 * fo.mse_angular

@@ -1,7 +1,7 @@
 """``layout-opt sensitivity LAYOUT --problem PROBLEM.yaml``: installation-error sensitivity of a layout.
 
 Monte-Carlo (exact perturbed geometry, nominal decoder) with standard errors, next to the first-order
-closed form and, for uniform errors, a rigorous bound on the first-order remainder.
+closed form and a rigorous bound on the first-order remainder of the mean squared errors.
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
     states = spec.states()
     mc = monte_carlo(layout, model, errors, states, samples=samples, rng=seed)
     fo = first_order(layout, model, errors, states)
-    bound = first_order_remainder_bound(layout, model, errors, states) if errors.distribution == "uniform" else None
+    bound = first_order_remainder_bound(layout, model, errors, states)
     data = {
         "layout": layout.name,
         "layout_status": layout.meta.get("status"),
@@ -85,8 +85,8 @@ def run(args: argparse.Namespace) -> int:
             "rms_angular": fo.rms_angular,
             "bias_rms_linear": math.sqrt(fo.bias_mse_linear),
             "bias_rms_angular": math.sqrt(fo.bias_mse_angular),
-            "mse_remainder_bound_linear": None if bound is None else bound[0],
-            "mse_remainder_bound_angular": None if bound is None else bound[1],
+            "mse_remainder_bound_linear": bound[0],
+            "mse_remainder_bound_angular": bound[1],
         },
         "seconds": mc.seconds,
     }
