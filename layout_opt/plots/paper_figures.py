@@ -220,12 +220,17 @@ def _rounded(obj):
     return obj
 
 
-def write_paper_figures(out_dir: Path) -> list[Path]:
-    """Draw the paper's Fig. 2-6 reproductions into ``out_dir``; returns the written paths."""
+def write_paper_figures(out_dir: Path, *, layouts: Path | None = None) -> list[Path]:
+    """Draw the paper's Fig. 2-6 reproductions into ``out_dir``; returns the written paths.
+
+    ``layouts``: directory holding paper-spherical-12.yaml and wang-edges-12.yaml (default: the
+    repository's problems/layouts/).
+    """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    paper = load_layout(_LAYOUTS / "paper-spherical-12.yaml")
-    wang = load_layout(_LAYOUTS / "wang-edges-12.yaml")
+    src = Path(layouts) if layouts is not None else _LAYOUTS
+    paper = load_layout(src / "paper-spherical-12.yaml")
+    wang = load_layout(src / "wang-edges-12.yaml")
     meta: dict = {"seed": SEED, "model": MODEL, "errors": "uniform, delta_r = 1 mm, delta_theta = 0.01 rad",
                   "gravity": _GRAVITY_TXT, "axis_error_frame": "alpha about the mounting normal r^ "
                   "(in the sensitive-axis plane), beta tilting toward r^ (out of it)"}
