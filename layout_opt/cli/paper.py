@@ -46,7 +46,8 @@ def load_reference_layouts(directory: Path) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
-    layouts = load_reference_layouts(Path(args.layouts) if args.layouts else default_layout_dir())
+    layout_dir = Path(args.layouts) if args.layouts else default_layout_dir()
+    layouts = load_reference_layouts(layout_dir)
     files = paper_outputs(layouts)
     lay = paper_layout()
     t2 = table2_rows(layouts)
@@ -73,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
                     raise
                 mod = None
             if mod is not None:
-                figures = [Path(p).name for p in mod.write_paper_figures(tmp)]
+                figures = [Path(p).name for p in mod.write_paper_figures(tmp, layouts=layout_dir)]
         atomic_write_text(tmp / "README.md", _readme(sorted(files), figures))
     print(f"wrote {len(files) + len(figures) + 1} files to {out}/")
     for name in sorted(files) + figures:
@@ -82,6 +83,19 @@ def run(args: argparse.Namespace) -> int:
     print(f"Table II: {sum(t['matches_print'] for t in t2)}/{len(t2)} rows match the print; "
           f"9-subsets solving model 9: {good} of {total} (printed 64); {n_err} computed errata in ERRATA.md")
     return 0
+
+
+_FIGURES = {
+    "fig2_position_error_A1": "Fig. 2: A1 output error over the cube of position errors",
+    "fig3_axis_error_A1": "Fig. 3: A1 output error over the axis-direction errors",
+    "fig4_accelerometer_output_errors": "Fig. 4: A1-A4 output errors over time (position, direction, both)",
+    "fig5_six_axis_error_paper-spherical-12": "Fig. 5: six-axis measurement error of the paper's layout",
+    "fig5_six_axis_error_paper-spherical-12_gravity": "Fig. 5 with gravity on",
+    "fig6_six_axis_error_wang-edges-12": "Fig. 6: the same for wang-edges-12 (a GUESS of ref. [20]'s layout)",
+    "fig6_six_axis_error_wang-edges-12_gravity": "Fig. 6 with gravity on",
+    "sensitivity_first_order_validity": "Monte-Carlo vs first-order error as the error magnitudes grow",
+    "paper_figures": "seeds, parameters and expected RMS errors behind the figures",
+}
 
 
 def _readme(texts: list[str], figures: list[str]) -> str:
@@ -100,5 +114,5 @@ def _readme(texts: list[str], figures: list[str]) -> str:
     for t in texts:
         lines.append(f"| `{t}` | {what.get(t, '')} |")
     for f in figures:
-        lines.append(f"| `{f}` | figure (installation-error analysis) |")
+        lines.append(f"| `{f}` | {_FIGURES.get(Path(f).stem, 'installation-error analysis')} |")
     return "\n".join(lines) + "\n"
