@@ -8,7 +8,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from layout_opt.model import Layout
+from layout_opt.model import Layout, evaluate_model
 from layout_opt.redundancy import (
     failure_analysis,
     isolability_function,
@@ -133,3 +133,64 @@ def test_indispensable_sensor_gives_a_huge_finite_value():
     assert np.all(np.isfinite(w))
     assert np.all(w[1:6] > 1e8) and np.all(w[[0, 6]] < 1e3)
     assert float(mx) == pytest.approx(float(np.max(w)))
+
+
+def _sphere_nlp(n: int, model: str, a: float, *, theta_deg: float | None, objective: str):
+    """A small NLP on the sphere: r_i = a p_i/|p_i|, free axes; the fault-tolerance functions as a plugin."""
+    p = ca.SX.sym("p", n, 3)
+    u = ca.SX.sym("u", n, 3)
+    r = a * p / ca.repmat(ca.sqrt(ca.sum2(p**2)), 1, 3)
+    un = u / ca.repmat(ca.sqrt(ca.sum2(u**2)), 1, 3)
+    worst = worst_single_failure_gdop_function(n, model, beta=20.0)
+    f = worst(r, un, a)[0] if objective == "worst" else _gdop2(r, un, a)
+    g, lbg, ubg = [], [], []
+    if theta_deg is not None:
+        cos2, pdiag, _, _ = isolability_function(n, model)(r, un, a)
+        g = [cos2, pdiag]
+        lbg = [-np.inf] * cos2.shape[0] + [0.05] * n
+        ubg = [math.cos(math.radians(theta_deg)) ** 2] * cos2.shape[0] + [np.inf] * n
+    x = ca.vertcat(ca.vec(p), ca.vec(u))
+    nlp = {"x": x, "f": f, "g": ca.vertcat(*g) if g else ca.SX(0, 1)}
+    solver = ca.nlpsol("s", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes",
+                                           "ipopt.max_iter": 500})
+    return solver, np.array(lbg), np.array(ubg)
+
+
+def _gdop2(r, u, a):
+    lever = ca.horzcat(r[:, 1] * u[:, 2] - r[:, 2] * u[:, 1], r[:, 2] * u[:, 0] - r[:, 0] * u[:, 2],
+                       r[:, 0] * u[:, 1] - r[:, 1] * u[:, 0]) / a
+    j = ca.horzcat(u, lever)
+    return ca.trace(ca.inv(j.T @ j))
+
+
+def _layout_from(x: np.ndarray, n: int, a: float) -> Layout:
+    p = x[: 3 * n].reshape(3, n).T
+    u = x[3 * n:].reshape(3, n).T
+    return Layout("opt", a, a * p / np.linalg.norm(p, axis=1, keepdims=True), u)
+
+
+def test_isolability_constraint_works_inside_ipopt():
+    """The functions plug into an NLP: IPOPT returns a layout the numpy analysis certifies isolable
+    with the requested margin (model 6, N = 10 on a sphere; one seeded start)."""
+    n, a = 10, 0.05
+    solver, lbg, ubg = _sphere_nlp(n, "6", a, theta_deg=30.0, objective="gdop")
+    x0 = np.random.default_rng(0).normal(size=6 * n)
+    sol = solver(x0=x0, lbg=lbg, ubg=ubg)
+    assert solver.stats()["success"]
+    lay = _layout_from(np.array(sol["x"]).ravel(), n, a)
+    par = parity_analysis(lay, "6")
+    assert par.isolable and par.min_angle_deg >= 30.0 - 1e-4
+    # on the sphere the GDOP bound sqrt(18/N) is still reached with that margin (no price at 30 deg)
+    assert evaluate_model(lay, "6").indices.gdop == pytest.approx(math.sqrt(18 / n), rel=1e-5)
+
+
+def test_worst_single_failure_objective_inside_ipopt():
+    n, a = 9, 0.05
+    solver, _, _ = _sphere_nlp(n, "6", a, theta_deg=None, objective="worst")
+    sol = solver(x0=np.random.default_rng(1).normal(size=6 * n))
+    assert solver.stats()["success"]
+    lay = _layout_from(np.array(sol["x"]).ravel(), n, a)
+    worst = failure_analysis(lay, "6", k_max=1).counts[0].worst_gdop
+    assert worst**2 <= float(sol["f"]) <= worst**2 + math.log(n) / 20.0 + 1e-9
+    # removing one of 9 leaves 8 sensors: GDOP >= sqrt(18/8)
+    assert worst >= math.sqrt(18 / 8) - 1e-9
