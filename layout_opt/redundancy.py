@@ -32,6 +32,12 @@ squared-rate coefficients vanish) it is "the same unknowns stay identifiable". T
 ``motion_solvable`` asks only that (f, alpha) stay identifiable. The GDOP of a pattern is the
 model's effective GDOP (nuisance projected out) on the remaining sensors.
 
+For H of full column rank, the determinant lemma ties failures to the parity space:
+det(H^T H - H_S^T H_S) = det(H^T H) det(P_SS), so the rows S can fail iff the principal minor
+det P_SS != 0. Hence a single failure of i is survivable iff i is detectable (P_ii > 0), and every
+pair of failures is survivable iff every single fault is isolable (P_ii P_jj - P_ij^2 > 0): a layout
+tolerates two failures exactly when it isolates single faults (checked in the tests).
+
 Fault detection and isolation
 -----------------------------
 With white reading noise of standard deviation sigma, y ~ N(b v_i, sigma^2 I_p). Detection:

@@ -226,3 +226,40 @@ def test_bad_arguments():
         failure_analysis(paper(), "9", k_max=12)
     with pytest.raises(ValueError, match="max_patterns"):
         failure_analysis(paper(), "9", max_patterns=0)
+
+
+# ------------------------------------------------------------------------------------------------
+# The parity projector decides failure tolerance (matrix determinant lemma), an independent oracle:
+# for H of full column rank, H without the rows S keeps full column rank iff det P_SS != 0, since
+# det(M - H_S^T H_S) = det M det(I - H_S M^-1 H_S^T) = det M det P_SS. Hence pattern {i} is solvable
+# iff P_ii > 0 (sensor i detectable), and every pair is solvable iff every single fault is isolable.
+# ------------------------------------------------------------------------------------------------
+
+_SITES = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1],
+                   [1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]], dtype=float)
+_AXES = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 0], [0, 1, 1], [1, 0, 1]], dtype=float)
+
+
+@settings(max_examples=30, deadline=None)
+@given(sites=st.lists(st.integers(0, 9), min_size=9, max_size=12),
+       axes=st.lists(st.integers(0, 5), min_size=12, max_size=12),
+       model=st.sampled_from(["6", "9"]))
+def test_failure_counts_are_principal_minors_of_the_parity_projector(sites, axes, model):
+    from hypothesis import assume
+
+    n = len(sites)
+    lay = Layout("d", 0.04, 0.04 * _SITES[sites], _AXES[axes[:n]])
+    h = observation_matrix(lay, model)
+    assume(np.linalg.matrix_rank(h) == h.shape[1])
+    par = parity_analysis(lay, model)
+    p = par.projector
+    fa = failure_analysis(lay, model, k_max=min(3, n - h.shape[1]))
+    for c in fa.counts:
+        minors = [abs(np.linalg.det(p[np.ix_(s, s)])) for s in itertools.combinations(range(n), c.k)]
+        assert c.solvable == sum(m > 1e-9 for m in minors), c
+        assert all(m < 1e-9 or m > 1e-6 for m in minors)  # no borderline case hides a tolerance issue
+    if fa.counts:
+        assert (fa.counts[0].solvable == n) == all(par.detectable)
+    if len(fa.counts) >= 2 and all(par.detectable):
+        assert (fa.counts[1].solvable == math.comb(n, 2)) == par.isolable
+        assert (fa.tolerates >= 2) == par.isolable
