@@ -969,12 +969,13 @@ SOLVABLE_DEFINITION = (
 
 
 def default_model(layout: Layout, *, rtol: float = DEFAULT_RTOL) -> str:
-    """The first of models 9, 11, 12 that is valid for ``layout`` and identifies (f, alpha)."""
+    """The first of models 9, 11, 12 that is valid for ``layout`` and identifies (f, alpha); else "6"
+    (rates supplied from elsewhere), the only model left for e.g. six sensors."""
     for name in ("9", "11", "12"):
         rep = evaluate_model(layout, name, rtol=rtol)
         if rep.valid and rep.motion_identifiable:
             return name
-    return "12"
+    return "6"
 
 
 def _num(x: float) -> float | None:

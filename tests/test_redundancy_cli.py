@@ -43,6 +43,8 @@ def test_default_model_is_the_first_valid_one(capsys):
     d = run_json(capsys, str(LAYOUTS / "tetra-triads-12.yaml"))
     assert d["model"] == "12" and d["model_valid"] and d["parity_dim"] == 0
     assert d["detectable"] == [False] * 12 and d["tolerates"] == 0
+    # six sensors: only model 6 identifies the motion
+    assert run_json(capsys, str(LAYOUTS / "chen-cube-6.yaml"))["model"] == "6"
 
 
 def test_table_output(capsys):

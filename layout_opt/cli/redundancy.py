@@ -35,7 +35,8 @@ __all__ = ["HELP", "configure", "run", "analyse", "write_reference_results"]
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", help="layout YAML file")
     p.add_argument("--model", choices=list(MODELS),
-                   help="decoding model (default: the first of 9, 11, 12 valid for the layout)")
+                   help="decoding model (default: the first of 9, 11, 12 that is valid for the layout and "
+                        "identifies (f, alpha), else 6)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.add_argument("--fdi", action="store_true", help="simulate the parity (GLR) test with bias and step faults")
     p.add_argument("--seed", type=int, default=0, help="seed of the simulation (and of pattern sampling), 0")
