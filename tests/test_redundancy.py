@@ -263,3 +263,16 @@ def test_failure_counts_are_principal_minors_of_the_parity_projector(sites, axes
     if len(fa.counts) >= 2 and all(par.detectable):
         assert (fa.counts[1].solvable == math.comb(n, 2)) == par.isolable
         assert (fa.tolerates >= 2) == par.isolable
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 10_000), model=st.sampled_from(["6", "9"]))
+def test_gdop_grows_as_sensors_fail(seed, model):
+    """Removing rows can only shrink H^T H, so every single-failure GDOP is at least the full one; and
+    the solvable fraction of k-patterns never increases with k (each solvable (k+1)-set has k+1
+    solvable k-subsets, each solvable k-set at most N-k solvable supersets)."""
+    lay = random_layout(seed, 13)
+    fa = failure_analysis(lay, model, k_max=3)
+    assert np.all(single_failure_gdop(lay, model) >= fa.gdop * (1 - 1e-12))
+    solv = [c.solvable / c.total for c in fa.counts]
+    assert all(b <= a + 1e-12 for a, b in itertools.pairwise(solv))
