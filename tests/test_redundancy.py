@@ -258,6 +258,8 @@ def test_failure_counts_are_principal_minors_of_the_parity_projector(sites, axes
         minors = [abs(np.linalg.det(p[np.ix_(s, s)])) for s in itertools.combinations(range(n), c.k)]
         assert c.solvable == sum(m > 1e-9 for m in minors), c
         assert all(m < 1e-9 or m > 1e-6 for m in minors)  # no borderline case hides a tolerance issue
+    frac = [c.solvable / c.total for c in fa.counts]
+    assert all(b <= a + 1e-12 for a, b in itertools.pairwise(frac))
     if fa.counts:
         assert (fa.counts[0].solvable == n) == all(par.detectable)
     if len(fa.counts) >= 2 and all(par.detectable):
