@@ -35,15 +35,17 @@ class _Bar:
 
     def __init__(self, enabled: bool):
         self.enabled = enabled
+        self.best = math.inf
 
     def __call__(self, done: int, total: int, res) -> None:
         if not self.enabled:
             return
         width = 30
         fill = int(width * done / total)
-        val = f"{res.objective:.7g}" if math.isfinite(res.objective) else "inf"
-        sys.stderr.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {done}/{total} starts, last {val} "
-                         f"({res.status})   ")
+        self.best = min(self.best, res.objective)
+        val = f"{self.best:.9g}" if math.isfinite(self.best) else "none yet"
+        sys.stderr.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {done}/{total} starts, best {val}, "
+                         f"last {res.status}   ")
         if done == total:
             sys.stderr.write("\n")
         sys.stderr.flush()

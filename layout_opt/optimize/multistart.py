@@ -125,9 +125,12 @@ def run_starts(problem, solver: str, options: dict, seeds: list[int], *, workers
         except KeyboardInterrupt:
             interrupted = True
     else:
-        ctx = multiprocessing.get_context("fork")
-        pool = ctx.Pool(min(workers, len(jobs)), initializer=_ignore_sigint)
+        # "spawn", not "fork": the parent may hold BLAS / CasADi threads, and a forked child can then
+        # deadlock on a lock copied in the locked state. Workers compile their own functions.
+        ctx = multiprocessing.get_context("spawn")
+        pool = None
         try:
+            pool = ctx.Pool(min(workers, len(jobs)), initializer=_ignore_sigint)
             for res in pool.imap_unordered(_worker, jobs):
                 done.append(res)
                 if progress:
@@ -135,7 +138,9 @@ def run_starts(problem, solver: str, options: dict, seeds: list[int], *, workers
             pool.close()
         except KeyboardInterrupt:
             interrupted = True
-            pool.terminate()
+            if pool is not None:
+                pool.terminate()
         finally:
-            pool.join()
+            if pool is not None:
+                pool.join()
     return sorted(done, key=lambda r: r.index), interrupted
