@@ -26,7 +26,7 @@ squared-rate columns sum to zero) is resolved before compiling (see :mod:`layout
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -113,6 +113,7 @@ class CompiledProblem:
     qtq_eig: Any
     nlp: dict
     n_cons: int
+    solvers: dict = field(default_factory=dict, compare=False, repr=False)  # adapters' per-problem cache
 
     def value(self, theta: np.ndarray) -> float:
         return float(self.fg(theta)[0])

@@ -81,11 +81,8 @@ def run_optimizer_benchmark(*, starts: int = 20, seed: int = 0, quick: bool = Fa
     out: dict = {"problem": problem.name, "starts": starts, "seed": seed, "target_gdop": target,
                  "success_tol": _TOL, "versions": solver_versions(), "methods": {}}
 
-    import layout_opt.optimize.solvers as solvers_mod
-
     for solver in ("ipopt", "nlopt:LD_SLSQP"):
-        compile_problem.cache_clear()
-        solvers_mod._IPOPT_CACHE.clear()
+        compile_problem.cache_clear()  # cold start: compile and the IPOPT solver object included
         t0 = time.perf_counter()
         res = optimize(problem, solver=solver, starts=starts, seed=seed)
         total = time.perf_counter() - t0
@@ -123,8 +120,7 @@ def run_optimizer_benchmark(*, starts: int = 20, seed: int = 0, quick: bool = Fa
 
     if not quick:
         p9 = DesignProblem(name="paper-sphere-dual-12", n=12, size=0.035, units="dual", axes="tangent", model="9")
-        compile_problem.cache_clear()
-        solvers_mod._IPOPT_CACHE.clear()
+        compile_problem.cache_clear()  # cold start: compile and the IPOPT solver object included
         t0 = time.perf_counter()
         res = optimize(p9, solver="ipopt", starts=starts, seed=seed)
         out["model9"] = {

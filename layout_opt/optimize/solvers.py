@@ -44,20 +44,17 @@ _IPOPT_STATUS = {
     "Infeasible_Problem_Detected": "infeasible",
 }
 
-_IPOPT_CACHE: dict[tuple, Any] = {}
-
-
 def _ipopt(compiled, x0, lb, ub, *, options: dict, seed: int) -> LocalResult:
     import casadi as ca
 
     opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
             "ipopt.max_iter": int(options["max_iter"]), "ipopt.tol": float(options["tol"]),
             "ipopt.hessian_approximation": str(options["hessian"])}
-    key = (id(compiled), tuple(sorted(opts.items())))
-    solver = _IPOPT_CACHE.get(key)
+    key = ("ipopt", tuple(sorted(opts.items())))
+    solver = compiled.solvers.get(key)  # built once per compiled problem and option set
     if solver is None:
         solver = ca.nlpsol("ipopt_layout", "ipopt", compiled.nlp, opts)
-        _IPOPT_CACHE[key] = solver
+        compiled.solvers[key] = solver
     t0 = time.perf_counter()
     kw = {"x0": x0, "lbx": lb, "ubx": ub}
     if compiled.n_cons:
