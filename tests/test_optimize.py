@@ -334,3 +334,18 @@ def test_creeping_model12_optimum_is_flagged_not_certified():
     t = optimize(DesignProblem(name="t12", n=12, size=0.035, units="triaxial", axes="free", model="12"),
                  starts=2, seed=0)
     assert not t.degenerate and t.certified and t.best.objective == pytest.approx(math.sqrt(22.5 / 12), abs=1e-6)
+
+
+def test_model9_with_unsatisfiable_caps_is_infeasible():
+    p = _paper_problem("9", constraints=(("w_gdop", 0.8),))
+    assert p.subproblems() == ()
+    res = optimize(p, starts=2, seed=0)
+    assert [s.status for s in res.starts] == ["infeasible", "infeasible"]
+    assert "no face-point pattern" in res.starts[0].message and res.best is None
+
+
+def test_model9_with_free_dual_axes_uses_the_face_points():
+    p = DesignProblem(name="f", n=12, size=0.035, units="dual", axes="free", model="9",
+                      constraints=(("w_gdop", 0.9),))
+    res = optimize(p, starts=2, seed=0)
+    assert res.certified and evaluate_model(res.best_layout, "9").valid

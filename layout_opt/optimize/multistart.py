@@ -89,6 +89,16 @@ def run_start(problem, solver: str, options: dict, seed: int, index: int) -> Sta
         f = pt["traces_objective"] if feasible and math.isfinite(pt["objective"]) else math.inf
         if best is None or f < best_f:
             best, best_f = (piece, pt, status, message), f
+    if best is None:  # no piece at all: every model-9 pattern violates a constraint already in 6 columns
+        inf = math.inf
+        return StartResult(
+            index=index, seed=seed, status="infeasible",
+            message="no face-point pattern can satisfy the constraints: their angle-independent 6-column "
+                    "indices, lower bounds of model 9's, already exceed the caps",
+            objective=inf, indices={"p_gdop": inf, "w_gdop": inf, "gdop": inf}, piece="none", theta=(),
+            grad_norm=inf, max_violation=inf, pieces_solved=0, pieces_pruned=0, iterations=0, evaluations=0,
+            time_s=time.perf_counter() - t0, nuisance_rcond=1.0,
+        )
     piece, pt, status, message = best
     return StartResult(
         index=index, seed=seed, status=status, message=message,
