@@ -67,15 +67,7 @@ def _fd_grad(f, x, h=1e-6):
     return g
 
 
-def _quick(case, index):
-    """Default run: every index and model on the paper's parameterisation (dual, tangent) and on single
-    free axes, and GDOP for every parameterisation and model; the full product is marked slow."""
-    p, m = case
-    return (p.units, p.axes) in (("dual", "tangent"), ("single", "free")) or index == "gdop"
-
-
-DERIV_CASES = [pytest.param(c, i, marks=() if _quick(c, i) else pytest.mark.slow, id=f"{_ids(c)}-{i}")
-               for c in CASES for i in INDEX_NAMES]
+DERIV_CASES = [pytest.param(c, i, id=f"{_ids(c)}-{i}") for c in CASES for i in INDEX_NAMES]
 
 
 @pytest.mark.parametrize(("case", "index"), DERIV_CASES)
