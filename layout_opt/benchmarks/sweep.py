@@ -1,0 +1,164 @@
+"""Sweep benchmark: the N = 9..18 design-card sweep with 1 and 2 worker processes.
+
+Two sources, recorded in ``sweep_source``:
+
+* ``run_sweep``: :func:`layout_opt.sweep.run_sweep` on ``problems/sweeps/design-card.yaml``, when the
+  sweep module and the file exist (the shipped sweep, its own starts);
+* ``fallback``: the equivalent multi-problem run built here from the design card's families that this
+  version's :class:`~layout_opt.problem.DesignProblem` can express (sphere mount only: sphere-free,
+  sphere-tangent, sphere-dual with even N, triaxial with N = 9, 12, 15, 18, and the model-9-valid
+  family = dual tangent units under model 9, even N >= 10; the cube family is not expressible and is
+  listed under ``families_missing``). Each problem is one task of a
+  ``concurrent.futures.ProcessPoolExecutor`` (spawn context, ``workers`` processes), each task runs
+  :func:`layout_opt.optimize.optimize` with ``starts`` starts inline; tasks are submitted largest N
+  first (longest-processing-time order, so the last task is short).
+
+A timing is the wall clock from creating the pool (process start-up and imports included: a user pays
+them) to the last result. The parallel efficiency is ``median(t_1) / (2 median(t_2))`` (1 = perfect).
+1- and 2-worker runs are interleaved, so a change of machine load affects both alike.
+"""
+
+from __future__ import annotations
+
+import importlib
+import multiprocessing
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from .indices import timing_summary
+
+__all__ = ["FAMILIES", "fallback_problems", "run_sweep_benchmark", "DESIGN_CARD"]
+
+DESIGN_CARD = Path(__file__).resolve().parents[2] / "problems" / "sweeps" / "design-card.yaml"
+
+# (family, units, axes, model, N values)
+FAMILIES: tuple[tuple[str, str, str, str, tuple[int, ...]], ...] = (
+    ("sphere-free", "single", "free", "6", tuple(range(9, 19))),
+    ("sphere-tangent", "single", "tangent", "6", tuple(range(9, 19))),
+    ("sphere-dual", "dual", "tangent", "6", tuple(range(10, 19, 2))),
+    ("triaxial", "triaxial", "free", "6", (9, 12, 15, 18)),
+    ("model9-dual", "dual", "tangent", "9", tuple(range(10, 19, 2))),
+)
+FAMILIES_MISSING = ("cube (mount not available in this version of DesignProblem)",)
+QUICK_N = (9, 10, 12)
+
+
+def fallback_problems(*, quick: bool = False) -> list:
+    """The fallback sweep's problems (``quick``: only N in (9, 10, 12) of each family), largest N first."""
+    from ..problem import DesignProblem
+
+    out = []
+    for fam, units, axes, model, ns in FAMILIES:
+        for n in ns:
+            if quick and n not in QUICK_N:
+                continue
+            out.append(DesignProblem(name=f"{fam}-{n}", n=n, size=0.035, units=units, axes=axes, model=model))
+    return sorted(out, key=lambda p: -p.n)
+
+
+def _solve(problem, starts: int, seed: int) -> dict:
+    """One task: optimise one problem inline (runs in a worker process)."""
+    from ..optimize import optimize
+
+    t0 = time.perf_counter()
+    res = optimize(problem, starts=starts, seed=seed)
+    return {"name": problem.name, "n": problem.n,
+            "best": None if res.best is None else float(res.best.objective),
+            "bound": res.bound, "certified": bool(res.certified), "time_s": time.perf_counter() - t0}
+
+
+def _time_pool(problems: list, workers: int, starts: int, seed: int) -> tuple[float, list[dict]]:
+    ctx = multiprocessing.get_context("spawn")
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as ex:
+        futs = [ex.submit(_solve, p, starts, seed) for p in problems]
+        results = [f.result() for f in futs]
+    return time.perf_counter() - t0, results
+
+
+def _shipped_sweep():
+    """(run, reason): a callable workers -> None running the shipped sweep, or None and why not."""
+    if not DESIGN_CARD.is_file():
+        return None, f"{DESIGN_CARD.relative_to(DESIGN_CARD.parents[2])} does not exist"
+    try:
+        mod = importlib.import_module("layout_opt.sweep")
+    except ModuleNotFoundError as exc:
+        return None, f"layout_opt.sweep not importable ({exc})"
+    run = getattr(mod, "run_sweep", None)
+    loader = getattr(mod, "load_sweep", None)
+    if loader is None:
+        try:
+            loader = getattr(importlib.import_module("layout_opt.config.sweep"), "load_sweep", None)
+        except ModuleNotFoundError:
+            loader = None
+    if run is None or loader is None:
+        return None, "layout_opt.sweep has no run_sweep/load_sweep"
+    spec = loader(DESIGN_CARD)
+    return (lambda workers: run(spec, workers=workers)), ""
+
+
+def run_sweep_benchmark(*, quick: bool = False, repeats: int | None = None, starts: int | None = None,
+                        seed: int = 0, force_fallback: bool = False) -> dict:
+    """Total sweep time with 1 and 2 workers (median and spread of ``repeats`` runs) and the efficiency.
+
+    Parameters
+    ----------
+    quick : bool
+        The fallback with N in (9, 10, 12) only, 2 starts, 1 repeat (the shipped sweep is never used).
+    repeats : int, optional
+        Runs per worker count (default 3, quick 1).
+    starts : int, optional
+        Starts per problem of the fallback (default 4, quick 2).
+    seed : int
+        Run seed of every problem.
+    force_fallback : bool
+        Time the fallback even if the shipped sweep exists.
+    """
+    repeats = repeats or (1 if quick else 3)
+    starts = starts or (2 if quick else 4)
+    run, reason = (None, "quick run") if (quick or force_fallback) else _shipped_sweep()
+    out: dict = {"quick": bool(quick), "repeats": repeats, "workers_timed": [1, 2]}
+    times: dict[int, list[float]] = {1: [], 2: []}
+    per_problem: list[dict] = []
+    if run is not None:
+        out["sweep_source"] = "run_sweep:problems/sweeps/design-card.yaml"
+        for _ in range(repeats):
+            for w in (1, 2):
+                t0 = time.perf_counter()
+                run(w)
+                times[w].append(time.perf_counter() - t0)
+        out["problems"] = None
+    else:
+        problems = fallback_problems(quick=quick)
+        out["sweep_source"] = "fallback:optimize-in-ProcessPoolExecutor"
+        out["fallback_reason"] = reason
+        out["families"] = [{"family": f, "units": u, "axes": a, "model": m,
+                            "n": [n for n in ns if not quick or n in QUICK_N]} for f, u, a, m, ns in FAMILIES]
+        out["families_missing"] = list(FAMILIES_MISSING)
+        out["starts_per_problem"] = starts
+        out["seed"] = seed
+        out["problems"] = len(problems)
+        for _ in range(repeats):
+            for w in (1, 2):
+                t, res = _time_pool(problems, w, starts, seed)
+                times[w].append(t)
+                if w == 1 and not per_problem:
+                    per_problem = res
+        out["per_problem_1_worker"] = per_problem
+        out["certified"] = sum(r["certified"] for r in per_problem)
+        out["sum_task_time_s"] = sum(r["time_s"] for r in per_problem)
+    out["time_1_worker"] = timing_summary(times[1])
+    out["time_2_workers"] = timing_summary(times[2])
+    t1, t2 = out["time_1_worker"]["median_s"], out["time_2_workers"]["median_s"]
+    out["sweep_time_s_1_worker"] = t1
+    out["sweep_time_s_2_workers"] = t2
+    out["sweep_speedup_2_workers"] = t1 / t2
+    out["sweep_parallel_efficiency"] = t1 / (2.0 * t2)
+    out["target_s"] = 120.0
+    return out
+
+
+def memory_probe(*, quick: bool = False) -> None:
+    """The sweep's largest task, inline (for the tracemalloc pass; workers are other processes)."""
+    _solve(fallback_problems(quick=quick)[0], 2 if quick else 4, 0)
