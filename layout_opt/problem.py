@@ -22,6 +22,7 @@ Structural decisions, made here once:
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass, field
 
@@ -29,7 +30,7 @@ import numpy as np
 
 from .geometry import FacePattern, SphereParameterisation, check_units, face_patterns
 from .model import MODELS, gdop_indices, lower_bounds
-from .symbolic import INDEX_NAMES
+from .symbolic import EXTRA_TERMS, TERM_NAMES
 
 __all__ = ["DesignProblem", "ProblemError", "SubProblem"]
 
@@ -67,10 +68,16 @@ class DesignProblem:
         See :mod:`layout_opt.geometry.units`.
     model : {"6", "9", "11", "12"}
         Decoding model whose effective indices are used.
-    objective : tuple of (index, weight)
-        Index names in ``("p_gdop", "w_gdop", "gdop")`` with positive weights.
-    constraints : tuple of (index, max)
-        Epsilon constraints index <= max.
+    objective : tuple of (term, weight)
+        Term names in ``TERM_NAMES`` (the three indices, ``sensitivity``, ``worst_failure_gdop``) with
+        positive weights; the objective is sum_k w_k T_k with T_k the squared term.
+    constraints : tuple of (term, max)
+        Epsilon constraints term <= max (imposed as T - max^2 <= 0).
+    sensitivity : str or None
+        The validated ``sensitivity:`` section as JSON (hashable), needed by the ``sensitivity`` term.
+    isolable : (float, float) or None
+        "Every single fault isolable": (smallest angle between parity vectors [deg], smallest
+        detectability P_ii) as smooth constraints (layout_opt.redundancy.isolability_function).
     mount : str
         Only ``"sphere"`` in this version.
     certify_tol : float
@@ -88,6 +95,8 @@ class DesignProblem:
     mount: str = "sphere"
     certify_tol: float = 1e-6
     description: str = field(default="", compare=False)
+    sensitivity: str | None = None
+    isolable: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "model", str(self.model))
@@ -115,18 +124,41 @@ class DesignProblem:
         if not self.objective:
             raise ProblemError("the objective needs at least one index", key="objective")
         for name, w in self.objective:
-            if name not in INDEX_NAMES:
-                raise ProblemError(f"unknown index {name!r}; expected one of {', '.join(INDEX_NAMES)}",
+            if name not in TERM_NAMES:
+                raise ProblemError(f"unknown index {name!r}; expected one of {', '.join(TERM_NAMES)}",
                                    key="objective")
             if not (math.isfinite(w) and w > 0):
                 raise ProblemError(f"weight of {name} must be a positive number, got {w!r}", key="objective")
         for i, (name, mx) in enumerate(self.constraints):
-            if name not in INDEX_NAMES:
-                raise ProblemError(f"unknown index {name!r}; expected one of {', '.join(INDEX_NAMES)}",
+            if name not in TERM_NAMES:
+                raise ProblemError(f"unknown index {name!r}; expected one of {', '.join(TERM_NAMES)}",
                                    key=f"constraints[{i}].index")
             if not (math.isfinite(mx) and mx > 0):
                 raise ProblemError(f"max must be a positive number, got {mx!r}", key=f"constraints[{i}].max")
+        if self.isolable is not None:
+            object.__setattr__(self, "isolable", (float(self.isolable[0]), float(self.isolable[1])))
+        self._check_terms()
         self._check_model()
+
+    def _check_terms(self) -> None:
+        used = {k for k, _ in self.objective} | {k for k, _ in self.constraints}
+        where = "objective" if any(k == "sensitivity" for k, _ in self.objective) else "constraints"
+        if "sensitivity" in used and self.sensitivity is None:
+            raise ProblemError("the sensitivity term needs a 'sensitivity:' section (error model and excitation)",
+                               key=where)
+        need = MODELS[self.model].n_unknowns
+        if ("worst_failure_gdop" in used or self.isolable is not None) and self.n <= need:
+            what = "worst_failure_gdop" if "worst_failure_gdop" in used else "isolable"
+            raise ProblemError(
+                f"{what} needs redundancy: model {self.model} has {need} unknowns, so n must exceed {need}, "
+                f"got n = {self.n}", key="objective" if what == "worst_failure_gdop" else "constraints")
+        if self.isolable is not None and not 0 < self.isolable[0] < 90:
+            raise ProblemError(f"min_angle_deg must be in (0, 90), got {self.isolable[0]!r}", key="constraints")
+        if (used & set(EXTRA_TERMS) or self.isolable is not None) and self.model == "9":
+            raise ProblemError(
+                "sensitivity, worst_failure_gdop and isolable are not available with model 9 in this version "
+                "(its exact face-pattern pieces are searched by their 6-column floors); use model 6, 11 or 12",
+                key="model")
 
     def _check_model(self) -> None:
         m, units, axes = self.model, self.units, self.axes
@@ -186,6 +218,49 @@ class DesignProblem:
         return tuple(out)
 
     @property
+    def extras(self) -> tuple:
+        """Hashable data the compiled terms need (see :func:`layout_opt.symbolic.compile_problem`)."""
+        out = []
+        if self.sensitivity is not None:
+            out.append(("sensitivity", self.sensitivity))
+        if self.isolable is not None:
+            out.append(("isolable", self.isolable))
+        return tuple(out)
+
+    @property
+    def n_constraint_rows(self) -> int:
+        """Rows of c(theta) <= 0: one per epsilon constraint, N + 1 for the isolability constraint."""
+        return len(self.constraints) + (self.n + 1 if self.isolable is not None else 0)
+
+    def compile(self, piece: SubProblem):
+        """The compiled CasADi functions of one piece (cached per process)."""
+        from .symbolic import compile_problem
+
+        return compile_problem(piece.param, piece.model, self.objective, self.constraints, self.extras)
+
+    def term_values(self, layout) -> dict[str, float]:
+        """Numpy values of the extra terms used by the objective or constraints, at ``layout``.
+
+        ``sensitivity``: sqrt(w_l E|e_f|^2 + w_a a^2 E|e_alpha|^2) [m/s^2], first-order (analytic);
+        ``worst_failure_gdop``: the exact worst effective GDOP after one failure (no surrogate).
+        """
+        used = {k for k, _ in self.objective} | {k for k, _ in self.constraints}
+        out: dict[str, float] = {}
+        if "sensitivity" in used:
+            from .sensitivity import first_order
+            from .symbolic import sensitivity_setup_from_json
+
+            st = sensitivity_setup_from_json(self.sensitivity)
+            fo = first_order(layout, st.model, st.errors, st.states)
+            wl, wa = st.weights
+            out["sensitivity"] = math.sqrt(wl * fo.mse_linear + wa * layout.size**2 * fo.mse_angular)
+        if "worst_failure_gdop" in used:
+            from .redundancy import single_failure_gdop
+
+            out["worst_failure_gdop"] = float(np.max(single_failure_gdop(layout, self.model)))
+        return out
+
+    @property
     def objective_name(self) -> str:
         if len(self.objective) == 1 and self.objective[0][1] == 1.0:
             return self.objective[0][0]
@@ -214,7 +289,14 @@ class DesignProblem:
     def bound_indices(self) -> dict[str, float]:
         """Closed-form lower bounds of the three indices for |r| <= a and these units."""
         b = lower_bounds(self.n, units="triaxial" if self.units == "triaxial" else "single")
-        return {"p_gdop": b.p_gdop, "w_gdop": b.w_gdop, "gdop": b.gdop}
+        out = {"p_gdop": b.p_gdop, "w_gdop": b.w_gdop, "gdop": b.gdop}
+        # after one failure N - 1 unit axes remain (tr A = N - 1, tr D <= N - 1, and for triads still
+        # tr D <= 2N/3): GDOP^2 >= 9/(N-1) + max(9/(N-1), 27/(2N) for triads)
+        m = self.n - 1
+        tw = 9.0 / m if self.units != "triaxial" else max(9.0 / m, 27.0 / (2 * self.n))
+        out["worst_failure_gdop"] = math.sqrt(9.0 / m + tw) if m > 0 else math.inf
+        out["sensitivity"] = 0.0  # no closed form: the trivial bound (a sensitivity objective is never certified)
+        return out
 
     def value_of(self, indices: dict[str, float]) -> float:
         """The reported objective value: the index itself for one index, else sum w index^2."""
@@ -223,7 +305,10 @@ class DesignProblem:
         return float(sum(w * indices[k] ** 2 for k, w in self.objective))
 
     def bound(self) -> float:
-        """Lower bound of :meth:`value_of` (each term bounded separately; not always attainable)."""
+        """Lower bound of :meth:`value_of` (each term bounded separately; not always attainable); nan when
+        the objective has a term without a closed-form bound (sensitivity)."""
+        if any(k == "sensitivity" for k, _ in self.objective):
+            return math.nan
         return self.value_of(self.bound_indices())
 
     def to_dict(self) -> dict:
@@ -241,7 +326,10 @@ class DesignProblem:
             "objective": {k: w for k, w in self.objective},
             "objective_form": "sum of weight * index^2 (traces); the reported value is the index itself "
                               "when the objective is a single index with weight 1",
-            "constraints": [{"index": k, "max": m} for k, m in self.constraints],
+            "constraints": [{"index": k, "max": m} for k, m in self.constraints]
+            + ([{"isolable": {"min_angle_deg": self.isolable[0], "min_detectability": self.isolable[1]}}]
+               if self.isolable is not None else []),
+            "sensitivity": None if self.sensitivity is None else json.loads(self.sensitivity),
             "certify_tol": self.certify_tol,
         }
 

@@ -31,9 +31,18 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["INDEX_NAMES", "index_traces", "CompiledProblem", "compile_problem"]
+__all__ = ["INDEX_NAMES", "EXTRA_TERMS", "TERM_NAMES", "index_traces", "extra_term_traces", "CompiledProblem",
+           "compile_problem"]
 
 INDEX_NAMES = ("p_gdop", "w_gdop", "gdop")
+# Terms beyond the GDOP indices, each a squared "index" T whose square root is reported:
+#   sensitivity        : w_l E|e_f|^2 + w_a a^2 E|e_alpha|^2 [m^2/s^4], first-order installation-error mean
+#                        squared error (layout_opt.sensitivity.sensitivity_objective; the problem's
+#                        `sensitivity:` section gives errors, excitation, decoder model and weights)
+#   worst_failure_gdop : smooth log-sum-exp surrogate of max_i GDOP^2 after removing sensor i
+#                        (layout_opt.redundancy.worst_single_failure_gdop_function, Sherman-Morrison)
+EXTRA_TERMS = ("sensitivity", "worst_failure_gdop")
+TERM_NAMES = INDEX_NAMES + EXTRA_TERMS
 
 
 def _cross(a, b):
@@ -83,6 +92,40 @@ def index_traces(x, u, model: str) -> dict[str, Any]:
         "qtq": qtq,
     }
     return out
+
+
+def extra_term_traces(x, u, model: str, size: float, names, extras: dict) -> dict[str, Any]:
+    """SX expressions of the requested extra terms (see EXTRA_TERMS) at X = r/a, U.
+
+    ``extras`` holds what they need: ``sensitivity_setup`` (a SensitivitySetup) for ``sensitivity``.
+    """
+    n = int(x.shape[0])
+    pos = x * float(size)
+    out: dict[str, Any] = {}
+    if "sensitivity" in names:
+        from .sensitivity import sensitivity_objective
+
+        setup = extras["sensitivity_setup"]
+        out["sensitivity"] = sensitivity_objective(n, size, setup.model, setup)(pos, u)
+    if "worst_failure_gdop" in names:
+        from .redundancy import worst_single_failure_gdop_function
+
+        out["worst_failure_gdop"] = worst_single_failure_gdop_function(n, model)(pos, u, float(size))[0]
+    return out
+
+
+def isolability_constraints(x, u, model: str, size: float, min_angle_deg: float, min_detectability: float):
+    """c <= 0 form of "every single fault isolable": smooth max of cos^2 between parity vectors minus
+    cos^2(min angle), and min_detectability - P_ii for every sensor (layout_opt.redundancy)."""
+    import math as _m
+
+    import casadi as ca
+
+    from .redundancy import isolability_function
+
+    n = int(x.shape[0])
+    _cos2, p_diag, cos2_lse, _cmax = isolability_function(n, model)(x * float(size), u, float(size))
+    return ca.vertcat(cos2_lse - _m.cos(_m.radians(min_angle_deg)) ** 2, float(min_detectability) - p_diag)
 
 
 @dataclass(frozen=True)
@@ -140,16 +183,25 @@ class CompiledProblem:
 
 @functools.lru_cache(maxsize=64)
 def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
-                    constraints: tuple[tuple[str, float], ...]) -> CompiledProblem:
-    """Build and compile the objective sum_k w_k index_k^2 and constraints index^2 - max^2 <= 0.
+                    constraints: tuple[tuple[str, float], ...], extras: tuple = ()) -> CompiledProblem:
+    """Build and compile the objective sum_k w_k T_k and constraints T_j - max_j^2 <= 0.
 
+    T_k is the squared index (trace) of term k (INDEX_NAMES, or EXTRA_TERMS built from ``extras``).
+    ``extras`` is hashable data: ``(("sensitivity", json_of_section), ("isolable", (deg, detect)))``.
     Cached per process (all arguments are hashable frozen data), so a worker compiles once.
     """
     import casadi as ca
 
+    extra = dict(extras)
     theta = ca.SX.sym("theta", param.n_params)
     x, u = param.symbolic(theta)
     tr = index_traces(x, u, model)
+    names = {k for k, _ in objective} | {k for k, _ in constraints}
+    if names & set(EXTRA_TERMS):
+        need = {}
+        if "sensitivity" in names:
+            need["sensitivity_setup"] = sensitivity_setup_from_json(extra["sensitivity"])
+        tr.update(extra_term_traces(x, u, model, param.size, names, need))
     f = sum((w * tr[name] for name, w in objective), ca.SX(0))
     grad = ca.gradient(f, theta)
     hess, _ = ca.hessian(f, theta)
@@ -158,14 +210,27 @@ def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
     traces = ca.Function("traces", [theta], [ca.vertcat(*[tr[k] for k in INDEX_NAMES])])
     qtq = tr["qtq"] if tr["qtq"] is not None else ca.SX(1, 1)
     qtq_f = ca.Function("qtq", [theta], [qtq])
-    g = ca.vertcat(*[tr[name] - mx**2 for name, mx in constraints]) if constraints else ca.SX(0, 1)
-    cons = None
-    if constraints:
-        cons = ca.Function("cons", [theta], [g, ca.jacobian(g, theta)])
+    parts = [tr[name] - mx**2 for name, mx in constraints]
+    if "isolable" in extra:
+        deg, det = extra["isolable"]
+        parts.append(isolability_constraints(x, u, model, param.size, deg, det))
+    g = ca.vertcat(*parts) if parts else ca.SX(0, 1)
+    n_cons = int(g.shape[0])
+    cons = ca.Function("cons", [theta], [g, ca.jacobian(g, theta)]) if n_cons else None
     return CompiledProblem(
         n_params=param.n_params, fg=fg, hess=hf, cons=cons, traces=traces, qtq_eig=qtq_f,
-        nlp={"x": theta, "f": f, "g": g}, n_cons=len(constraints),
+        nlp={"x": theta, "f": f, "g": g}, n_cons=n_cons,
     )
+
+
+@functools.lru_cache(maxsize=16)
+def sensitivity_setup_from_json(text: str):
+    """The SensitivitySetup of a validated ``sensitivity:`` section stored as JSON (hashable)."""
+    import json
+
+    from .config.sensitivity import sensitivity_from_mapping
+
+    return sensitivity_from_mapping(json.loads(text)).to_setup()
 
 
 def nuisance_gram_eigenvalues(compiled: CompiledProblem, theta: np.ndarray) -> np.ndarray:

@@ -70,13 +70,15 @@ CASES = [
     ({"mount": "cube"}, "prob.yaml: mount: expected one of 'sphere', got 'cube'"),
     ({"size": -1}, "prob.yaml: size: expected a positive finite number (sphere radius a [m]), got -1"),
     ({"objective": "gdp"},
-     "prob.yaml: objective: expected p_gdop, w_gdop, gdop or {weighted: {index: weight, ...}}, got 'gdp'"),
+     "prob.yaml: objective: expected one of p_gdop, w_gdop, gdop, sensitivity, worst_failure_gdop or "
+     "{weighted: {index: weight, ...}}, got 'gdp'"),
     ({"objective": {"weighted": {"gdop": 1.0, "p": 2}}},
-     "prob.yaml: objective: unknown index 'p' in weighted (allowed: p_gdop, w_gdop, gdop)"),
+     "prob.yaml: objective: unknown index 'p' in weighted (allowed: p_gdop, w_gdop, gdop, sensitivity, "
+     "worst_failure_gdop)"),
     ({"objective": {"weighted": {"gdop": 0}}},
      "prob.yaml: objective: expected a positive finite number (weight of gdop), got 0"),
     ({"constraints": [{"index": "w_gdop", "max": 0.9}, {"index": "w_gdop", "max": 1, "limit": 1}]},
-     "prob.yaml: constraints[1].limit: unknown key (allowed: index, max)"),
+     "prob.yaml: constraints[1].limit: unknown key (allowed: index, max, isolable)"),
     ({"constraints": [{"index": "w_gdop", "max": 0}]},
      "prob.yaml: constraints[0].max: expected a positive finite number (largest allowed index), got 0"),
     ({"solver": {"name": "nlopt:LD_NEWTON"}},

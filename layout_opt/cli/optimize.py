@@ -64,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         from ..optimize import check_options
 
-        check_options(name, options, n_constraints=len(problem.constraints))
+        check_options(name, options, n_constraints=problem.n_constraint_rows)
     except ValueError as exc:
         raise InputError(f"--solver: {exc}") from None
 

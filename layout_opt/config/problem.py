@@ -15,7 +15,11 @@
     certify_tol: 1.0e-6          # optional: certified when best - bound <= this
     references: [layouts/x.yaml] # optional: layout files (relative to this file) evaluated as start points
     solver: {name: ipopt, starts: 20, seed: 0, workers: 1, options: {}}
-    sensitivity: {...}           # optional: installation-error settings for `layout-opt sensitivity`
+    sensitivity: {...}           # optional: installation-error settings (`layout-opt sensitivity` and the
+                                 # `sensitivity` objective term); validated here too
+    # objective terms: p_gdop, w_gdop, gdop, sensitivity (first-order installation-error RMS [m/s^2]),
+    # worst_failure_gdop (worst effective GDOP after one sensor failure); constraints also accept
+    # {isolable: {min_angle_deg: 30, min_detectability: 0.0}} (every single fault isolable)
 
 A weighted objective minimises sum_k weight_k * index_k^2 (see :mod:`layout_opt.symbolic`). Every
 error is one :class:`~layout_opt.errors.InputError` line: file, key path, what was expected.
@@ -27,28 +31,60 @@ import re
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ..errors import InputError
 from ..problem import DesignProblem, ProblemError
-from .common import as_positive, read_yaml_mapping, validate_model
+from .common import as_nonnegative, as_positive, read_yaml_mapping, validate_model
 
 __all__ = ["ProblemFile", "SolverSpec", "load_problem", "load_problem_file", "problem_from_mapping"]
 
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
-Index = Literal["p_gdop", "w_gdop", "gdop"]
+Term = Literal["p_gdop", "w_gdop", "gdop", "sensitivity", "worst_failure_gdop"]
+
+
+class IsolableSpec(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    min_angle_deg: Any = 30.0
+    min_detectability: Any = 0.0
+
+    @field_validator("min_angle_deg", mode="before")
+    @classmethod
+    def _angle(cls, v: Any) -> float:
+        x = as_positive(v, "smallest angle between parity vectors [deg]")
+        if x >= 90:
+            raise ValueError(f"expected an angle below 90 degrees, got {v!r}")
+        return x
+
+    @field_validator("min_detectability", mode="before")
+    @classmethod
+    def _det(cls, v: Any) -> float:
+        return as_nonnegative(v, "smallest parity-projector diagonal P_ii")
 
 
 class ConstraintSpec(BaseModel):
+    """``{index: NAME, max: VALUE}`` (epsilon constraint) or ``{isolable: {min_angle_deg, min_detectability}}``."""
+
     model_config = ConfigDict(extra="forbid")
 
-    index: Index
-    max: Any
+    index: Term | None = None
+    max: Any = None
+    isolable: IsolableSpec | None = None
 
     @field_validator("max", mode="before")
     @classmethod
-    def _max(cls, v: Any) -> float:
-        return as_positive(v, "largest allowed index")
+    def _max(cls, v: Any) -> float | None:
+        return None if v is None else as_positive(v, "largest allowed index")
+
+    @model_validator(mode="after")
+    def _one_form(self) -> ConstraintSpec:
+        if self.isolable is not None:
+            if self.index is not None or self.max is not None:
+                raise ValueError("a constraint is either {index, max} or {isolable: {...}}, not both")
+        elif self.index is None or self.max is None:
+            raise ValueError("expected {index: NAME, max: VALUE} or {isolable: {min_angle_deg: DEG}}")
+        return self
 
 
 class SolverSpec(BaseModel):
@@ -111,7 +147,7 @@ class ProblemFile(BaseModel):
     @field_validator("objective", mode="before")
     @classmethod
     def _objective(cls, v: Any) -> dict[str, float]:
-        names = ("p_gdop", "w_gdop", "gdop")
+        names = ("p_gdop", "w_gdop", "gdop", "sensitivity", "worst_failure_gdop")
         if isinstance(v, str) and v in names:
             return {v: 1.0}
         if isinstance(v, dict) and set(v) == {"weighted"} and isinstance(v["weighted"], dict) and v["weighted"]:
@@ -121,7 +157,7 @@ class ProblemFile(BaseModel):
                     raise ValueError(f"unknown index {k!r} in weighted (allowed: {', '.join(names)})")
                 out[k] = as_positive(w, f"weight of {k}")
             return out
-        raise ValueError(f"expected p_gdop, w_gdop, gdop or {{weighted: {{index: weight, ...}}}}, got {v!r}")
+        raise ValueError(f"expected one of {', '.join(names)} or {{weighted: {{index: weight, ...}}}}, got {v!r}")
 
 
 def problem_from_mapping(data: dict[str, Any], *, file: str | None = None) -> tuple[DesignProblem, SolverSpec]:
@@ -138,11 +174,22 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
 
     spec: ProblemFile = validate_model(ProblemFile, data, file=file)  # type: ignore[assignment]
     objective = tuple(spec.objective.items())
+    sens_json = None
+    if spec.sensitivity is not None:  # the same section `layout-opt sensitivity` reads, validated the same way
+        from .sensitivity import sensitivity_from_mapping
+
+        sens_json = sensitivity_from_mapping(spec.sensitivity, file=file).model_dump_json()
+    iso = [c.isolable for c in spec.constraints if c.isolable is not None]
+    if len(iso) > 1:
+        raise InputError("at most one isolable constraint", file=file, key="constraints")
     try:
         problem = DesignProblem(
             name=spec.name, n=spec.n, size=spec.size, units=spec.units, axes=spec.axes, model=spec.model,
-            objective=objective, constraints=tuple((c.index, c.max) for c in spec.constraints),
+            objective=objective,
+            constraints=tuple((c.index, c.max) for c in spec.constraints if c.isolable is None),
             mount=spec.mount, certify_tol=spec.certify_tol, description=spec.description,
+            sensitivity=sens_json,
+            isolable=(iso[0].min_angle_deg, iso[0].min_detectability) if iso else None,
         )
     except ProblemError as exc:
         raise InputError(str(exc), file=file, key=exc.key) from None
@@ -155,7 +202,7 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
                 raise InputError(f"unknown option for solver {spec.solver.name} (allowed: {allowed})",
                                  file=file, key=f"solver.options.{key}")
     try:
-        check_options(spec.solver.name, spec.solver.options, n_constraints=len(problem.constraints))
+        check_options(spec.solver.name, spec.solver.options, n_constraints=problem.n_constraint_rows)
     except ValueError as exc:
         key = "solver.name" if "unknown solver" in str(exc) or "does not support" in str(exc) else "solver.options"
         raise InputError(str(exc), file=file, key=key) from None

@@ -17,7 +17,6 @@ import numpy as np
 from ..geometry import FacePattern
 from ..model import Layout
 from ..problem import DesignProblem, SubProblem
-from ..symbolic import compile_problem
 from .multistart import piece_point, run_starts, start_seeds
 from .results import NUISANCE_RCOND, STATUSES, LocalResult, OptimizeResult, StartResult
 from .solvers import SOLVERS, check_options, get_solver, solver_versions
@@ -74,7 +73,7 @@ def optimize(
         raise ValueError(f"starts must be >= 1, got {starts}")
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
-    opts = check_options(solver, options, n_constraints=len(problem.constraints))
+    opts = check_options(solver, options, n_constraints=problem.n_constraint_rows)
     seeds = start_seeds(seed, starts)
     t0 = time.perf_counter()
     done, interrupted = run_starts(problem, solver, opts, seeds, workers=workers, progress=progress)
@@ -148,7 +147,7 @@ def stationarity(problem: DesignProblem, layout: Layout) -> Stationarity:
     piece = _piece_of(problem, layout)
     theta = piece.param.from_layout(layout)
     pt = piece_point(problem, piece, theta)
-    compiled = compile_problem(piece.param, piece.model, problem.objective, problem.constraints)
+    compiled = problem.compile(piece)
     eig = np.linalg.eigvalsh(compiled.hessian(pt["theta"]))
     return Stationarity(piece=piece.label, objective=pt["objective"], traces_objective=pt["traces_objective"],
                         grad_norm=pt["grad_norm"], hessian_min_eig=float(eig[0]),

@@ -18,7 +18,6 @@ from collections.abc import Callable
 import numpy as np
 
 from ..model import evaluate_model
-from ..symbolic import compile_problem
 from .results import StartResult
 from .solvers import FEAS_TOL, get_solver
 
@@ -37,13 +36,14 @@ def _pieces(problem):
 
 def piece_point(problem, piece, theta: np.ndarray) -> dict:
     """Objective (traces), Riemannian gradient norm, constraint values and numpy-evaluated indices."""
-    compiled = compile_problem(piece.param, piece.model, problem.objective, problem.constraints)
+    compiled = problem.compile(piece)
     th = piece.param.normalise(np.asarray(theta, dtype=float))
     fun, grad = compiled.value_grad(th)
     cons, _ = compiled.constraints(th)
     layout = piece.param.layout(th)
     rep = evaluate_model(layout, problem.model)  # independent numpy evaluation of the reported indices
     ind = {"p_gdop": rep.indices.p_gdop, "w_gdop": rep.indices.w_gdop, "gdop": rep.indices.gdop}
+    ind.update(problem.term_values(layout))
     # conditioning of the nuisance block that was compiled (model 11's for model 12 with tangent axes,
     # whose Q12 is rank-deficient by construction and is reported as such in the problem's notes)
     rep_c = rep if piece.model == problem.model else evaluate_model(layout, piece.model)
@@ -73,7 +73,7 @@ def run_start(problem, solver: str, options: dict, seed: int, index: int) -> Sta
         if piece.floor >= best_f - 1e-12:
             pruned += 1  # its exact floor already reaches the best value: cannot do better
             continue
-        compiled = compile_problem(piece.param, piece.model, problem.objective, problem.constraints)
+        compiled = problem.compile(piece)
         x0 = piece.param.random(rng)
         lb, ub = piece.param.bounds()
         res = info.solve(compiled, x0, lb, ub, options=options, seed=seed)
