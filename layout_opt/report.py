@@ -15,6 +15,25 @@ from .model import MODELS, Evaluation, ModelReport, decoder, lower_bounds, noise
 __all__ = ["evaluation_dict", "model_dict", "evaluation_table", "fmt"]
 
 
+def layout_units(lay) -> str:
+    """The unit kind of a layout from its file's ``units`` grouping: 'triaxial' (every group an orthonormal
+    triad at one point), 'dual' (every group two orthogonal axes at one point), else 'single'. Only
+    triads change the closed-form bound (MATH.md); dual units have the single-axis bound."""
+    groups = lay.meta.get("units") or []
+    if not groups or sum(len(g) for g in groups) != lay.n or len({len(g) for g in groups}) != 1:
+        return "single"
+    k = len(groups[0])
+    if k not in (2, 3):
+        return "single"
+    idx = {nm: i for i, nm in enumerate(lay.names)}
+    for g in groups:
+        u = lay.axes[[idx[nm] for nm in g]]
+        p = lay.positions[[idx[nm] for nm in g]]
+        if not (np.allclose(u @ u.T, np.eye(k), atol=1e-9) and np.allclose(p, p[0], atol=1e-12)):
+            return "single"
+    return "triaxial" if k == 3 else "dual"
+
+
 def _num(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
@@ -58,7 +77,8 @@ def evaluation_dict(
     """
     lay = ev.layout
     rho = lay.bounding_radius / lay.size
-    bound = lower_bounds(lay.n, radius_ratio=max(rho, 1e-300))
+    units = layout_units(lay)
+    bound = lower_bounds(lay.n, radius_ratio=max(rho, 1e-300), units=units)
     out: dict[str, Any] = {
         "name": lay.name,
         "n": lay.n,
@@ -72,6 +92,7 @@ def evaluation_dict(
         "reason": ev.paper.reason,
         "bounds": {
             "radius_ratio": rho,
+            "units": units,
             "p_gdop": _num(bound.p_gdop),
             "w_gdop": _num(bound.w_gdop),
             "gdop": _num(bound.gdop),
@@ -116,13 +137,14 @@ def evaluation_table(ev: Evaluation, *, noise: dict | None = None) -> str:
     ]
     if lay.meta.get("source"):
         lines.append(f"source: {lay.meta['source']}")
-    b = lower_bounds(lay.n, radius_ratio=max(lay.bounding_radius / lay.size, 1e-300))
+    units = layout_units(lay)
+    b = lower_bounds(lay.n, radius_ratio=max(lay.bounding_radius / lay.size, 1e-300), units=units)
     lines.append(
         f"paper's 6-column indices (Eq. 14-18, w' normalised by a):  p''GDOP {fmt(ev.paper.p_gdop)}   "
         f"w'GDOP {fmt(ev.paper.w_gdop)}   GDOP {fmt(ev.paper.gdop)}"
     )
     lines.append(
-        f"lower bounds for |r| <= {lay.bounding_radius / lay.size:.4g} a:           p''GDOP {fmt(b.p_gdop)}   "
+        f"lower bounds for |r| <= {lay.bounding_radius / lay.size:.4g} a ({units}):  p''GDOP {fmt(b.p_gdop)}   "
         f"w'GDOP {fmt(b.w_gdop)}   GDOP {fmt(b.gdop)}"
     )
     if ev.paper.reason:

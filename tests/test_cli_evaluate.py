@@ -82,3 +82,13 @@ def test_console_script_runs_without_traceback(tmp_path):
                           text=True)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and proc.stderr.count("\n") == 1
+
+
+@pytest.mark.parametrize("name, units, bound", [
+    ("octa-triads-18", "triaxial", math.sqrt(22.5 / 18)),
+    ("paper-spherical-12", "dual", math.sqrt(18 / 12)),
+    ("chen-cube-6", "single", math.sqrt(18 / 6)),
+])
+def test_bound_follows_the_unit_grouping(capsys, name, units, bound):
+    d = _json(capsys, str(ROOT / "problems" / "layouts" / f"{name}.yaml"))
+    assert d["bounds"]["units"] == units and d["bounds"]["gdop"] == pytest.approx(bound)

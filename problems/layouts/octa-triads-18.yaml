@@ -5,6 +5,7 @@ source: isotropic triad array (spherical 2-design)
 status: derived
 size: 0.035   # a [m]: the normalising length of w'GDOP
 # indices (6-column, as in the paper's Table II): p''GDOP 0.7071, w'GDOP 0.8660, GDOP 1.1180
+units: [[T1x, T1y, T1z], [T2x, T2y, T2z], [T3x, T3y, T3z], [T4x, T4y, T4z], [T5x, T5y, T5z], [T6x, T6y, T6z]]   # sensors sharing one part
 accelerometers:
   - {name: T1x, position: [0.035, 0, 0], axis: [1, 0, 0]}
   - {name: T1y, position: [0.035, 0, 0], axis: [0, 1, 0]}

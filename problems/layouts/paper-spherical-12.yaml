@@ -5,6 +5,7 @@ source: seed paper, Table I
 status: documented
 size: 0.035   # a [m]: the normalising length of w'GDOP
 # indices (6-column, as in the paper's Table II): p''GDOP 0.8660, w'GDOP 0.8660, GDOP 1.2247
+units: [[A1, A2], [A3, A4], [A5, A6], [A7, A8], [A9, A10], [A11, A12]]   # sensors sharing one part
 accelerometers:
   - {name: A1, position: [0.035, 0, 0], axis: [0, 0, 1]}
   - {name: A2, position: [0.035, 0, 0], axis: [0, 1, 0]}

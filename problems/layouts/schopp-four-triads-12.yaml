@@ -5,6 +5,7 @@ source: seed paper Table II row [19]; geometry reconstructed to match its indice
 status: reconstruction
 size: 0.035   # a [m]: the normalising length of w'GDOP
 # indices (6-column, as in the paper's Table II): p''GDOP 0.8660, w'GDOP 1.2247, GDOP 1.7748
+units: [[Ox, Oy, Oz], [Px, Py, Pz], [Qx, Qy, Qz], [Rx, Ry, Rz]]   # sensors sharing one part
 accelerometers:
   - {name: Ox, position: [0, 0, 0], axis: [1, 0, 0]}
   - {name: Oy, position: [0, 0, 0], axis: [0, 1, 0]}

@@ -5,6 +5,7 @@ source: "seed paper Table II row [20]; NOT the documented geometry: one of three
 status: guess
 size: 0.035   # a [m]: the normalising length of w'GDOP
 # indices (6-column, as in the paper's Table II): p''GDOP 0.8660, w'GDOP 1.2247, GDOP 1.5000
+units: [[T1x, T1y, T1z], [T2x, T2y, T2z], [T3x, T3y, T3z], [T4x, T4y, T4z]]   # sensors sharing one part
 accelerometers:
   - {name: T1x, position: [0.0175, 0.0175, 0.0175], axis: [1, 0, 0]}
   - {name: T1y, position: [0.0175, 0.0175, 0.0175], axis: [0, 1, 0]}
