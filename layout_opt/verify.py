@@ -1,0 +1,526 @@
+"""Optimality checks of a layout as a point of a design problem: KKT, second order, global bound.
+
+Pure computation, returns data (:class:`Verification`); the CLI prints it.
+
+Setting. The problem minimises f(theta) = sum_k w_k index_k^2 (traces, see :mod:`layout_opt.symbolic`)
+subject to c(theta) <= 0 (epsilon constraints index^2 - max^2), where theta -> (X = r / a, U) is the
+parameterisation phi of one smooth piece (the chart-free sphere map, or a model-9 face pattern). phi is
+a submersion onto the manifold of layouts but not an immersion: scaling a block of theta, or adding a
+normal component to a tangent-axis vector, changes nothing. Those are the *gauge* directions
+ker dphi, null by construction; they are projected out first and counted (``gauge_dim``).
+
+Tangent space. B (n_params x d) spans (ker dphi)^perp and is normalised so that dphi B has orthonormal
+columns in the embedding space (vec X, vec U): B-coordinates are an orthonormal basis of the tangent
+space of the layout manifold with the metric of (r / a, u) displacements (each sensor row counted
+once, so a dual unit's point counts twice). With Jc_A the Jacobian of the active constraints,
+Z spans null(Jc_A B): the tangent space of the active constraints.
+
+First order (KKT). Multipliers of the active constraints by least squares,
+lambda = argmin |B^T (grad f + Jc_A^T lambda)|; stationarity residual = that norm (the Riemannian
+gradient of the Lagrangian), primal feasibility max(c, 0), complementarity max |lambda_i c_i|, dual
+signs min lambda; each against its own tolerance (:class:`Check`).
+
+Second order. At a KKT point, d^2/dt^2 f(phi(theta + t B z)) = Hess_R L (z, z) (the curve's
+acceleration pairs with the gradient of the Lagrangian, which vanishes on the tangent space of the
+active constraints), so the eigenvalues of Z^T B^T (Hess_theta L) B Z are those of the Riemannian
+Hessian of the Lagrangian restricted to that tangent space, in the embedding metric.
+
+Zero modes and their explanation (K = the eigenvectors with |eig| <= zero_tol):
+
+* ``rotations``: the whole-body rotation generators dX = X G^T, dU = U G^T (G = [e_k]x), where they are
+  tangent (not for body-aligned triads or face patterns, whose manifolds are not rotation invariant).
+  Every index is rotation invariant, so at a critical point they lie in K; the rank of
+  span(rotations) within K is counted and the residual |H v| reported.
+* ``point_rotations``: rotations of the mounting points alone, axes kept (tangent only for body-aligned
+  triads: a whole-body rotation composed with frame rotations of the triads, whose information
+  I, I - r^ r^T, -[r^]x does not depend on the frame), beyond the rotations above.
+* ``unit_axes``: rotations of one unit's axes about its own point (the in-plane angle of a dual unit,
+  the frame of a triad): tangent ones within K, beyond the above.
+* ``information``: directions that keep the effective information S = J^T (I - P_Q) J unchanged to first
+  order (dS v = 0) and lie in K: every index depends on the layout only through S, so where the point
+  reaches the closed-form bound these are directions along the set {S = S*} of global minima
+  (a family like the model-6 continuum A = D = (N/3) I, B = 0; a curved one, hence probed below).
+* anything else in K is ``unexplained``: the second-order test is inconclusive there, and a
+  higher-order probe f(phi(theta +- t B z)) - f (t = ``probe_step``) is reported; a decrease marks a
+  saddle of higher order.
+
+Classification: ``not_on_mount`` (the layout does not fit the piece), ``infeasible``, ``not_stationary``,
+``saddle`` (an eigenvalue < -zero_tol, or a decreasing probe), ``degenerate_minimum`` (positive
+semidefinite with unexplained zero modes, or information modes at a point below which the bound is
+not reached), ``strict_local_minimum`` (positive definite up to the explained modes). Global: value - bound <= certify_tol with the closed-form bound of the problem
+(:meth:`DesignProblem.bound`) makes a stationary feasible point a certified global minimum.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .geometry import FacePattern
+from .model import Layout, evaluate_model
+from .problem import DesignProblem, SubProblem
+from .symbolic import INDEX_NAMES, index_traces, nuisance_sx
+
+__all__ = ["CLASSIFICATIONS", "Check", "Tolerances", "Verification", "verify", "verification_dict",
+           "piece_for_layout", "tangent_basis", "KKT", "kkt_conditions"]
+
+CLASSIFICATIONS = ("strict_local_minimum", "degenerate_minimum", "saddle", "not_stationary", "infeasible",
+                   "not_on_mount")
+
+_FACE_NAMES = ("+x", "-x", "+y", "-y", "+z", "-z")
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """Tolerances of the checks (all dimensionless; the objective is in squared-index units).
+
+    gradient : |Riemannian gradient of L| <= gradient * (1 + |f|)
+    feasibility : c_i <= feasibility * max_i^2
+    active : c_i >= -active * max_i^2 counts as active
+    dual : lambda_i >= -dual
+    complementarity : |lambda_i c_i| <= complementarity
+    zero : |eig| <= max(zero * max|eig|, zero_abs) is a zero mode
+    gauge : singular values of dphi below gauge * s_max are gauge directions
+    tangent : a generator is tangent when its residual off the tangent space is <= tangent * |v|
+    """
+
+    gradient: float = 1e-7
+    feasibility: float = 1e-8
+    active: float = 1e-6
+    dual: float = 1e-7
+    complementarity: float = 1e-7
+    zero: float = 1e-6
+    zero_abs: float = 1e-10
+    gauge: float = 1e-9
+    tangent: float = 1e-8
+    probe_step: float = 1e-2
+
+    def __post_init__(self) -> None:
+        for k in ("gradient", "feasibility", "active", "dual", "complementarity", "zero", "zero_abs",
+                  "gauge", "tangent", "probe_step"):
+            v = getattr(self, k)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"tolerance {k} must be a positive number, got {v!r}")
+
+
+@dataclass(frozen=True)
+class Check:
+    """One KKT condition: its value, its tolerance, and whether it holds (value <= tol)."""
+
+    name: str
+    value: float
+    tol: float
+    passed: bool
+    detail: str = ""
+
+
+@dataclass(frozen=True)
+class Verification:
+    """Outcome of :func:`verify` (see the module docstring for every quantity).
+
+    Attributes
+    ----------
+    fits : bool
+        False when the layout does not lie on the problem's mount/piece (``reason`` says why); then
+        every other field is a placeholder and ``classification`` is ``not_on_mount``.
+    objective : float
+        Reported value (the index for a single-index objective) from an independent numpy evaluation.
+    traces_objective : float
+        The compiled objective f(theta) (squared indices).
+    gradient_norm : float
+        |B^T (grad f + Jc_A^T lambda)|, the Riemannian gradient of the Lagrangian.
+    gauge_gradient_norm : float
+        |grad f| along the gauge directions (0 up to round-off by construction: a sanity check).
+    hessian_eigenvalues : tuple of float
+        Eigenvalues of the reduced Hessian of the Lagrangian, ascending (length ``tangent_dim`` minus
+        active constraints).
+    zero_modes : int
+    zero_mode_explanation : dict
+        Counts ``rotations``, ``point_rotations``, ``unit_axes``, ``information``, ``unexplained``
+        (summing to zero_modes).
+    """
+
+    problem: str
+    layout: str
+    layout_status: str | None
+    fits: bool
+    reason: str
+    piece: str
+    n_params: int = 0
+    gauge_dim: int = 0
+    tangent_dim: int = 0
+    objective: float = math.nan
+    traces_objective: float = math.nan
+    indices: dict = field(default_factory=dict)
+    gradient_norm: float = math.nan
+    gauge_gradient_norm: float = math.nan
+    multipliers: tuple[float, ...] = ()
+    active: tuple[int, ...] = ()
+    checks: tuple[Check, ...] = ()
+    stationary: bool = False
+    feasible: bool = False
+    hessian_eigenvalues: tuple[float, ...] = ()
+    zero_tol: float = math.nan
+    zero_modes: int = 0
+    zero_mode_explanation: dict = field(default_factory=dict)
+    rotation_residual: float | None = None
+    probes: tuple[float, ...] = ()
+    classification: str = "not_on_mount"
+    bound: float | None = None
+    gap: float | None = None
+    certified_global: bool = False
+    notes: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class KKT:
+    """First-order conditions in tangent coordinates (see :func:`kkt_conditions`)."""
+
+    active: tuple[int, ...]
+    multipliers: np.ndarray  # (m,), zero for inactive rows
+    active_jacobian: np.ndarray  # (d, |active|): reduced gradients of the active rows as columns
+    checks: tuple[Check, ...]
+
+
+def kkt_conditions(grad: np.ndarray, cons: np.ndarray, jac: np.ndarray, scales: np.ndarray, fval: float,
+                   tol: Tolerances) -> KKT:
+    """KKT conditions of min f s.t. c <= 0 from tangent-space quantities.
+
+    Parameters
+    ----------
+    grad : (d,) gradient of f in orthonormal tangent coordinates.
+    cons : (m,) constraint values c_i; jac : (m, d) their gradients in the same coordinates.
+    scales : (m,) positive scale of each row (feasibility and activity are judged on c_i / scale_i).
+    fval : objective value (the stationarity tolerance is relative to 1 + |f|).
+
+    Multipliers of the active rows by least squares, lambda = argmin |grad + J_A^T lambda|; the four
+    checks: stationarity |grad + J_A^T lambda|, primal feasibility max (c / scale)_+, complementarity
+    max |lambda_i c_i|, dual signs -min lambda_i.
+    """
+    d = grad.shape[0]
+    m = cons.shape[0]
+    active = tuple(int(i) for i in np.flatnonzero(cons >= -tol.active * scales)) if m else ()
+    a_red = jac[list(active)].T if active else np.zeros((d, 0))
+    lam_a = np.linalg.lstsq(a_red, -grad, rcond=None)[0] if active else np.zeros(0)
+    lam = np.zeros(m)
+    lam[list(active)] = lam_a
+    resid = grad + a_red @ lam_a
+    gnorm = float(np.linalg.norm(resid)) if np.all(np.isfinite(resid)) else math.inf
+    gtol = tol.gradient * (1 + abs(fval))
+    viol = float(np.max(np.maximum(cons / scales, 0))) if m else 0.0
+    compl = float(np.max(np.abs(lam * cons))) if m else 0.0
+    dual_min = float(np.min(lam_a)) if active else 0.0
+    checks = (
+        Check("stationarity", gnorm, gtol, gnorm <= gtol,
+              "|projected gradient of the Lagrangian| on the tangent space (gauge removed)"),
+        Check("primal_feasibility", viol, tol.feasibility, viol <= tol.feasibility,
+              "max (c_i / scale_i)_+ (epsilon constraints: (term^2 - max^2) / max^2)"),
+        Check("complementarity", compl, tol.complementarity, compl <= tol.complementarity,
+              "max |lambda_i c_i|"),
+        Check("dual_signs", max(-dual_min, 0.0), tol.dual, dual_min >= -tol.dual,
+              "-min lambda_i over active constraints (multipliers of c <= 0 must be >= 0)"),
+    )
+    return KKT(active=active, multipliers=lam, active_jacobian=a_red, checks=checks)
+
+
+def piece_for_layout(problem: DesignProblem, layout: Layout) -> SubProblem:
+    """The smooth piece of ``problem`` a layout belongs to (model 9: its face pattern).
+
+    Raises ValueError (why) if the layout's units are not at face points (model 9).
+    """
+    if problem.model == "9":
+        pat = FacePattern.of_layout(layout)
+        return SubProblem("faces " + " ".join(_FACE_NAMES[c] for c in pat.points),
+                          FacePattern(points=pat.points, size=problem.size), "9", -math.inf)
+    return SubProblem("sphere", problem.sphere_param(), problem.compiled_model, -math.inf)
+
+
+@functools.lru_cache(maxsize=32)
+def _functions(problem: DesignProblem, piece: SubProblem) -> dict[str, Any]:
+    """CasADi functions of one piece: embedding and its Jacobian, Lagrangian Hessian, information S."""
+    import casadi as ca
+
+    param, model = piece.param, piece.model
+    compiled = problem.compile(piece)
+    th = compiled.nlp["x"]
+    x, u = param.symbolic(th)
+    x = ca.SX(x)
+    emb = ca.vertcat(ca.vec(x), ca.vec(u))
+    lam = ca.SX.sym("lam", compiled.n_cons)
+    lag = compiled.nlp["f"] + (ca.dot(lam, compiled.nlp["g"]) if compiled.n_cons else 0)
+    hl, _ = ca.hessian(lag, th)
+    # effective information S = J^T (I - P_Q) J, its 21 upper-triangle entries
+    j = ca.horzcat(u, ca.horzcat(x[:, 1] * u[:, 2] - x[:, 2] * u[:, 1], x[:, 2] * u[:, 0] - x[:, 0] * u[:, 2],
+                                 x[:, 0] * u[:, 1] - x[:, 1] * u[:, 0]))
+    s = j.T @ j
+    q = nuisance_sx(x, u, model)
+    if q is not None:
+        jq = j.T @ q
+        s = s - jq @ ca.solve(q.T @ q, jq.T)
+    s_up = ca.vertcat(*[s[a, b] for a in range(6) for b in range(a, 6)])
+    tr = index_traces(x, u, model)
+    return {
+        "compiled": compiled,
+        "emb": ca.Function("emb", [th], [emb, ca.jacobian(emb, th)]),
+        "hess_l": ca.Function("hess_l", [th, lam], [hl]),
+        "info": ca.Function("info", [th], [ca.jacobian(s_up, th)]),
+        "traces": ca.Function("traces", [th], [ca.vertcat(*[tr[k] for k in ("p_gdop", "w_gdop", "gdop")])]),
+    }
+
+
+def tangent_basis(jm: np.ndarray, *, rtol: float = 1e-9) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """From dphi (embedding x n_params): B (n_params x d) with dphi B orthonormal, the orthonormal
+    tangent images E = dphi B (embedding x d), and a gauge basis (n_params x g) spanning ker dphi."""
+    _, s, vt = np.linalg.svd(jm, full_matrices=True)
+    smax = s[0] if s.size else 0.0
+    d = int(np.sum(s > rtol * smax)) if smax > 0 else 0
+    basis = vt[:d].T / s[:d]
+    return basis, jm @ basis, vt[d:].T
+
+
+def _orth(a: np.ndarray, rtol: float = 1e-8) -> np.ndarray:
+    if a.size == 0:
+        return a.reshape(a.shape[0], 0)
+    uu, s, _ = np.linalg.svd(a, full_matrices=False)
+    if not s.size or s[0] == 0:
+        return uu[:, :0]
+    return uu[:, : int(np.sum(s > rtol * s[0]))]
+
+
+def _null(a: np.ndarray, dim: int, rtol: float = 1e-9) -> np.ndarray:
+    """Orthonormal basis of the null space of a (m x dim)."""
+    if a.size == 0:
+        return np.eye(dim)
+    _, s, vt = np.linalg.svd(a, full_matrices=True)
+    smax = s[0] if s.size else 0.0
+    r = int(np.sum(s > rtol * smax)) if smax > 0 else 0
+    return vt[r:].T
+
+
+def _vec_f(m: np.ndarray) -> np.ndarray:
+    """Column-major vec (CasADi's ca.vec)."""
+    return np.asarray(m, dtype=float).T.ravel()
+
+
+def _generators(layout_x: np.ndarray, layout_u: np.ndarray, unit: int) -> tuple[list, list]:
+    """Embedding-space vectors of whole-body rotations (3), and of rotations of the mounting points alone
+    (3) followed by rotations of one unit's axes about its own point (3 per unit)."""
+    gens = [np.array([[0, 0, 0], [0, 0, -1], [0, 1, 0]], float),
+            np.array([[0, 0, 1], [0, 0, 0], [-1, 0, 0]], float),
+            np.array([[0, -1, 0], [1, 0, 0], [0, 0, 0]], float)]
+    rot = [np.concatenate([_vec_f(layout_x @ g.T), _vec_f(layout_u @ g.T)]) for g in gens]
+    units = [np.concatenate([_vec_f(layout_x @ g.T), np.zeros(layout_u.size)]) for g in gens]
+    n = layout_x.shape[0]
+    for k in range(0, n, unit):
+        for g in gens:
+            du = np.zeros_like(layout_u)
+            du[k: k + unit] = layout_u[k: k + unit] @ g.T
+            units.append(np.concatenate([np.zeros(layout_x.size), _vec_f(du)]))
+    return rot, units
+
+
+def _within(cands: list[np.ndarray], emb_basis: np.ndarray, z: np.ndarray, k_basis: np.ndarray,
+            tol: float) -> np.ndarray:
+    """Reduced coordinates (orthonormal columns, in Z coordinates) of the tangent candidates lying in span K."""
+    cols = []
+    for v in cands:
+        nv = np.linalg.norm(v)
+        if nv == 0:
+            continue
+        c = emb_basis.T @ v
+        if np.linalg.norm(v - emb_basis @ c) > tol * nv:
+            continue  # not tangent to this manifold
+        cols.append(z.T @ c)
+    if not cols:
+        return np.zeros((z.shape[1], 0))
+    span = _orth(np.array(cols).T)
+    return _in_k(span, k_basis)
+
+
+def _in_k(span: np.ndarray, k_basis: np.ndarray) -> np.ndarray:
+    """Orthonormal basis of span ∩ span K (principal angles ~ 0)."""
+    if span.shape[1] == 0 or k_basis.shape[1] == 0:
+        return np.zeros((span.shape[0], 0))
+    uu, s, _ = np.linalg.svd(span.T @ k_basis, full_matrices=False)
+    keep = s > 1 - 1e-6
+    return span @ uu[:, keep]
+
+
+def verify(problem: DesignProblem, layout: Layout, *, tol: Tolerances | None = None) -> Verification:
+    """KKT, second-order and global check of ``layout`` as a point of ``problem`` (module docstring).
+
+    Parameters
+    ----------
+    problem : DesignProblem
+    layout : Layout
+        Positions [m] on the problem's sphere, sensors unit by unit as the parameterisation expects.
+    tol : Tolerances, optional
+
+    Returns
+    -------
+    Verification
+    """
+    tol = tol or Tolerances()
+    status = layout.meta.get("status") if layout.meta else None
+    try:
+        piece = piece_for_layout(problem, layout)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            theta = piece.param.from_layout(layout)
+            finite = np.all(np.isfinite(theta)) and all(np.all(np.isfinite(a)) for a in piece.param.arrays(theta))
+        if not finite:
+            raise ValueError("the parameterisation is undefined there (an axis with no component in the "
+                             "plane it must lie in, e.g. a radial axis where axes must be tangent)")
+    except ValueError as exc:
+        return Verification(problem=problem.name, layout=layout.name, layout_status=status, fits=False,
+                            reason=f"not on the mount: {exc}", piece="none")
+    fn = _functions(problem, piece)
+    compiled = fn["compiled"]
+    notes: list[str] = list(problem.notes)
+    fval, grad = compiled.value_grad(theta)
+    cons, jc = compiled.constraints(theta)
+    _, jm = fn["emb"](theta)
+    jm = np.asarray(jm, dtype=float)
+    basis, emb_basis, gauge = tangent_basis(jm, rtol=tol.gauge)
+    d = basis.shape[1]
+    n_params = compiled.n_params
+    gauge_grad = float(np.linalg.norm(gauge.T @ grad)) if gauge.size else 0.0
+    if gauge.shape[1]:
+        notes.append(f"{gauge.shape[1]} of the {n_params} parameters are gauge directions of the chart-free "
+                     "parameterisation (block scalings, normal components of tangent-axis vectors, "
+                     "Gram-Schmidt components): null by construction, projected out")
+
+    # -- first order -----------------------------------------------------------------------------
+    # scale of each constraint row: max^2 for epsilon constraints, 1 for the isolability rows (cos^2, P_ii)
+    maxes = np.ones(compiled.n_cons)
+    maxes[: len(problem.constraints)] = [m**2 for _, m in problem.constraints]
+    kkt = kkt_conditions(basis.T @ grad, cons, jc @ basis, maxes, fval, tol)
+    active, lam, a_red, checks = kkt.active, kkt.multipliers, kkt.active_jacobian, kkt.checks
+    gnorm = checks[0].value
+    feasible = checks[1].passed
+    stationary = checks[0].passed and checks[3].passed and checks[2].passed
+
+    # -- second order ----------------------------------------------------------------------------
+    hl = np.asarray(fn["hess_l"](theta, lam), dtype=float)
+    z = _null(a_red.T, d) if active else np.eye(d)
+    h_red = z.T @ basis.T @ hl @ basis @ z
+    h_red = (h_red + h_red.T) / 2
+    eig, vec = np.linalg.eigh(h_red) if h_red.size else (np.zeros(0), np.zeros((0, 0)))
+    scale = float(np.max(np.abs(eig))) if eig.size else 0.0
+    ztol = max(tol.zero * scale, tol.zero_abs)
+    zero = np.abs(eig) <= ztol
+    k_basis = vec[:, zero]
+    n_zero = int(np.sum(zero))
+
+    pos, ax = piece.param.arrays(theta)
+    x = pos / problem.size
+    unit = {"single": 1, "dual": 2, "triaxial": 3}[problem.units]
+    rot_c, unit_c = _generators(x, ax, unit)
+    rot_in = _within(rot_c, emb_basis, z, k_basis, tol.tangent)
+    rot_resid = None
+    tangent_rot = []
+    for v in rot_c:
+        c = emb_basis.T @ v
+        if np.linalg.norm(v - emb_basis @ c) <= tol.tangent * np.linalg.norm(v):
+            tangent_rot.append(z.T @ c)
+    if tangent_rot:
+        rmat = np.array(tangent_rot).T
+        rot_resid = float(np.max(np.linalg.norm(h_red @ rmat, axis=0) / np.linalg.norm(rmat, axis=0)))
+    point_in = _within(rot_c + unit_c[:3], emb_basis, z, k_basis, tol.tangent)
+    unit_in = _within(rot_c + unit_c, emb_basis, z, k_basis, tol.tangent)
+    info_j = np.asarray(fn["info"](theta), dtype=float) @ basis @ z
+    only_indices = all(k in INDEX_NAMES for k, _ in problem.objective + problem.constraints) and \
+        problem.isolable is None
+    # directions keeping S fixed explain zero modes only when every term is a function of S alone
+    info_null = _null(info_j, z.shape[1], rtol=1e-7) if only_indices else np.zeros((z.shape[1], 0))
+    both = _orth(np.concatenate([unit_in, info_null], axis=1)) if unit_in.size or info_null.size else unit_in
+    all_in = _in_k(both, k_basis)
+    n_rot, n_pt, n_unit, n_all = rot_in.shape[1], point_in.shape[1], unit_in.shape[1], all_in.shape[1]
+    expl = {"rotations": n_rot, "point_rotations": n_pt - n_rot, "unit_axes": n_unit - n_pt,
+            "information": n_all - n_unit, "unexplained": n_zero - n_all}
+
+    # higher-order probe along the unexplained zero modes
+    probes: list[float] = []
+    if expl["unexplained"] > 0:
+        rest = k_basis - all_in @ (all_in.T @ k_basis) if n_all else k_basis
+        for zz in _orth(rest).T:
+            for sgn in (1.0, -1.0):
+                th2 = piece.param.normalise(theta + sgn * tol.probe_step * basis @ (z @ zz))
+                probes.append(compiled.value(th2) - fval)
+
+    # -- reported values and classification --------------------------------------------------------
+    lay_th = piece.param.layout(theta)
+    rep = evaluate_model(lay_th, problem.model)
+    ind = {"p_gdop": rep.indices.p_gdop, "w_gdop": rep.indices.w_gdop, "gdop": rep.indices.gdop}
+    ind.update(problem.term_values(lay_th))
+    value = problem.value_of(ind)
+    bound = problem.bound()
+    bound = bound if math.isfinite(bound) else None  # nan: a term without a closed-form bound
+    gap = None if bound is None or not math.isfinite(value) else value - bound
+    neg = bool(eig.size and eig[0] < -ztol)
+    probe_neg = bool(probes and min(probes) < -1e-12 * max(1.0, abs(fval)))
+    if not feasible:
+        cls = "infeasible"
+    elif not stationary:
+        cls = "not_stationary"
+    elif neg or probe_neg:
+        cls = "saddle"
+    elif expl["unexplained"] > 0 or (expl["information"] > 0 and not (gap is not None
+                                                                      and gap <= problem.certify_tol)):
+        cls = "degenerate_minimum"  # information modes explain a family only where the bound is reached
+    else:
+        cls = "strict_local_minimum"
+    certified = bool(stationary and feasible and gap is not None and gap <= problem.certify_tol)
+    if expl["information"] and not certified:
+        notes.append("information-preserving zero modes (dS v = 0) at a point that is not certified global: "
+                     "flat to second order, a family of equal-index layouts only to first order in S, so the "
+                     "point is classified degenerate_minimum")
+    if probe_neg and not neg:
+        notes.append("positive semidefinite but the objective decreases along an unexplained zero mode "
+                     f"(step {tol.probe_step:g}): a saddle of higher order")
+    return Verification(
+        problem=problem.name, layout=layout.name, layout_status=status, fits=True, reason="", piece=piece.label,
+        n_params=n_params, gauge_dim=int(gauge.shape[1]), tangent_dim=d, objective=value, traces_objective=fval,
+        indices=ind, gradient_norm=gnorm, gauge_gradient_norm=gauge_grad,
+        multipliers=tuple(float(v) for v in lam), active=active, checks=checks, stationary=stationary,
+        feasible=feasible, hessian_eigenvalues=tuple(float(v) for v in eig), zero_tol=ztol, zero_modes=n_zero,
+        zero_mode_explanation=expl, rotation_residual=rot_resid, probes=tuple(probes), classification=cls,
+        bound=bound, gap=gap, certified_global=certified, notes=tuple(notes),
+    )
+
+
+def verification_dict(v: Verification, *, digits: int | None = None) -> dict[str, Any]:
+    """The ``verify --json`` object. ``digits`` rounds floats (for committed tables)."""
+
+    def r(x):
+        if x is None or digits is None or not isinstance(x, float) or not math.isfinite(x):
+            return x
+        return float(f"{x:.{digits}g}")
+
+    out: dict[str, Any] = {
+        "problem": v.problem, "layout": v.layout, "layout_status": v.layout_status, "fits": v.fits,
+        "reason": v.reason, "piece": v.piece,
+    }
+    if not v.fits:
+        out.update(stationary=False, gradient_norm=None, hessian_eigenvalues=[], zero_modes=None,
+                   classification=v.classification, bound=None, certified_global=False)
+        return out
+    out.update({
+        "objective": r(v.objective), "traces_objective": r(v.traces_objective),
+        "indices": {k: r(x) for k, x in v.indices.items()},
+        "stationary": v.stationary, "feasible": v.feasible,
+        "gradient_norm": r(v.gradient_norm), "gauge_gradient_norm": r(v.gauge_gradient_norm),
+        "checks": {c.name: {"value": r(c.value), "tol": c.tol, "passed": c.passed, "detail": c.detail}
+                   for c in v.checks},
+        "multipliers": [r(x) for x in v.multipliers], "active_constraints": list(v.active),
+        "n_params": v.n_params, "gauge_dim": v.gauge_dim, "tangent_dim": v.tangent_dim,
+        "hessian_eigenvalues": [r(x) for x in v.hessian_eigenvalues], "zero_tol": r(v.zero_tol),
+        "zero_modes": v.zero_modes, "zero_mode_explanation": dict(v.zero_mode_explanation),
+        "rotation_residual": r(v.rotation_residual), "probes": [r(x) for x in v.probes],
+        "classification": v.classification, "bound": r(v.bound), "gap": r(v.gap),
+        "certified_global": v.certified_global, "notes": list(v.notes),
+    })
+    return out
