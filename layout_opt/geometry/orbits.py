@@ -122,7 +122,8 @@ def _polar2(ops_ca, u1, u2):
     return u1 * a11 + u2 * a12, u1 * a12 + u2 * a22
 
 
-def _candidates(group: PointGroup, units: str, tangent: bool, aligned: bool, rng) -> list[tuple[np.ndarray, np.ndarray]]:
+def _candidates(group: PointGroup, units: str, tangent: bool, aligned: bool,
+                rng) -> list[tuple[np.ndarray, np.ndarray]]:
     """Candidate representative units (point, axes rows k x 3) at special points with special axes."""
     cand = _candidate_directions(group)
     generic = rng.normal(size=3)

@@ -1,0 +1,173 @@
+"""Candidate sites: choose n units among M given sites (each with its allowed axis sets), exactly.
+
+The choice is mixed-integer; for small site lists it is solved *exactly* by enumeration: every
+selection of m = N / k distinct sites, and for each chosen site one of its allowed axis sets, is
+evaluated (vectorised in numpy from per-candidate information matrices I_c = H_c^T H_c, with
+M = sum I_c, S = M_ff - M_fq M_qq^-1 M_qf the Schur complement of the nuisance block, and the squared
+indices tr S_11^-1, tr S_22^-1, tr S^-1, the same definitions as :mod:`layout_opt.symbolic`). The
+smallest objective over all selections is the global optimum over the site list, so the result is
+exact (``proof: enumeration``) whether or not it reaches the closed-form bound of the continuous mount.
+Selections are enumerated up to ``max_selections`` (an error above that: use the convex relaxation
+:func:`layout_opt.relax.relax` for larger lists). Sites excluded by keep-out cones are removed
+first and pairs closer than ``min_separation`` are never selected together (exact filters).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model import Layout, observation_matrix
+
+__all__ = ["SiteSet", "default_site_axes", "enumerate_sites", "SitesResult", "count_selections"]
+
+MAX_SELECTIONS = 2_000_000
+
+
+def default_site_axes(units: str) -> tuple:
+    """Allowed axis sets at a site without an ``axes`` list: the body axes / coordinate pairs / the body triad."""
+    e = [tuple(map(float, v)) for v in np.eye(3)]
+    if units == "single":
+        return tuple((v,) for v in e)
+    if units == "dual":
+        return ((e[1], e[2]), (e[2], e[0]), (e[0], e[1]))
+    return ((e[0], e[1], e[2]),)
+
+
+@dataclass(frozen=True)
+class SiteSet:
+    """M sites: ``points`` ((x, y, z) [m], ...) and per site a tuple of allowed axis sets (each k unit axes)."""
+
+    points: tuple[tuple[float, float, float], ...]
+    axes: tuple[tuple[tuple[tuple[float, float, float], ...], ...], ...]
+
+    @property
+    def m(self) -> int:
+        return len(self.points)
+
+    def candidates(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(site index per candidate (C,), positions (C, 3), axes (C, k, 3)) of every (site, axis set)."""
+        site, pos, ax = [], [], []
+        for s, (p, sets) in enumerate(zip(self.points, self.axes, strict=True)):
+            for a in sets:
+                v = np.asarray(a, dtype=float)
+                site.append(s)
+                pos.append(p)
+                ax.append(v / np.linalg.norm(v, axis=1, keepdims=True))
+        return np.array(site), np.array(pos, dtype=float), np.array(ax, dtype=float)
+
+
+def count_selections(sites: SiteSet, n_units: int) -> int:
+    """Number of (distinct sites, one axis set each) selections, computed by a polynomial product."""
+    poly = [1]  # coefficients of prod_s (1 + c_s t)
+    for sets in sites.axes:
+        c = len(sets)
+        poly = [a + c * b for a, b in zip(poly + [0], [0] + poly, strict=True)]
+    return poly[n_units] if n_units < len(poly) else 0
+
+
+@dataclass(frozen=True)
+class SitesResult:
+    selection: tuple[int, ...]  # candidate indices (one per unit)
+    traces_objective: float
+    layout: Layout
+    evaluated: int
+    ties: int  # selections within 1e-9 (relative) of the optimum
+    time_s: float
+
+
+def _schur_traces(info: np.ndarray, p_unknowns: int) -> np.ndarray:
+    """Squared (p_gdop, w_gdop, gdop) for a batch of information matrices (B, p, p); inf where singular."""
+    m = info
+    if p_unknowns > 6:
+        mff, mfq, mqq = m[:, :6, :6], m[:, :6, 6:], m[:, 6:, 6:]
+        with np.errstate(all="ignore"):
+            s = mff - mfq @ np.linalg.pinv(mqq, hermitian=True) @ np.swapaxes(mfq, 1, 2)
+    else:
+        s = m
+    out = np.full((m.shape[0], 3), np.inf)
+    for col, sl in enumerate((slice(0, 3), slice(3, 6), slice(0, 6))):
+        blk = s[:, sl, sl]
+        ev = np.linalg.eigvalsh(blk)
+        ok = ev[:, 0] > 1e-9 * np.maximum(ev[:, -1], 1e-300)
+        with np.errstate(all="ignore"):
+            out[ok, col] = np.sum(1.0 / ev[ok], axis=1)
+    return out
+
+
+def enumerate_sites(sites: SiteSet, n: int, units: str, size: float, model: str,
+                    objective: tuple[tuple[str, float], ...], *, min_separation: float | None = None,
+                    keep_out: tuple = (), max_selections: int = MAX_SELECTIONS, batch: int = 20000,
+                    name: str = "sites") -> SitesResult:
+    """The exact optimum over the site list (see the module docstring); objective sum w_k index_k^2."""
+    import time
+
+    t0 = time.perf_counter()
+    k = {"single": 1, "dual": 2, "triaxial": 3}[units]
+    m_units = n // k
+    site, pos, ax = sites.candidates()
+    keep = np.ones(len(site), dtype=bool)
+    for direction, beta in keep_out:
+        nv = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
+        nrm = np.linalg.norm(pos, axis=1)
+        ang = np.degrees(np.arccos(np.clip(pos @ nv / np.where(nrm > 0, nrm, 1.0), -1, 1)))
+        keep &= ang >= beta
+    lay = Layout(name="cand", size=size, positions=np.repeat(pos, k, axis=0), axes=ax.reshape(-1, 3))
+    rows = observation_matrix(lay, model).reshape(len(site), k, -1)
+    infos = np.einsum("cki,ckj->cij", rows, rows)
+    p = infos.shape[1]
+    weights = {"p_gdop": 0, "w_gdop": 1, "gdop": 2}
+    w = np.zeros(3)
+    for key, val in objective:
+        w[weights[key]] += val
+    # candidates grouped by site; enumerate site combinations, then axis-set products
+    by_site: dict[int, list[int]] = {}
+    for c in np.flatnonzero(keep):
+        by_site.setdefault(int(site[c]), []).append(int(c))
+    usable = sorted(by_site)
+    far = None
+    if min_separation is not None:
+        pts = np.array([sites.points[s] for s in usable], dtype=float)
+        far = np.linalg.norm(pts[:, None] - pts[None], axis=2) >= min_separation - 1e-12
+    total = count_selections(sites, m_units)
+    if total > max_selections:
+        raise ValueError(f"{total} selections of {m_units} of the {sites.m} sites are too many for exact "
+                         f"enumeration (limit {max_selections}); use fewer sites or axis sets")
+    best_f, best_sel, evaluated, ties = math.inf, None, 0, 0
+    buf: list[tuple[int, ...]] = []
+
+    def flush() -> None:
+        nonlocal best_f, best_sel, ties
+        sel = np.array(buf)
+        tr = _schur_traces(infos[sel].sum(axis=1), p)
+        f = sum(tr[:, j] * w[j] for j in range(3) if w[j] > 0)
+        f = np.where(np.isfinite(f), f, np.inf)
+        i = int(np.argmin(f))
+        if f[i] < best_f * (1 - 1e-9):
+            best_f, best_sel = float(f[i]), tuple(int(v) for v in sel[i])
+            ties = int(np.sum(f <= best_f * (1 + 1e-9)))
+        elif math.isfinite(best_f):
+            ties += int(np.sum(f <= best_f * (1 + 1e-9)))
+        buf.clear()
+
+    for combo in itertools.combinations(range(len(usable)), m_units):
+        if far is not None and not all(far[a, b] for a, b in itertools.combinations(combo, 2)):
+            continue
+        for choice in itertools.product(*[by_site[usable[s]] for s in combo]):
+            buf.append(choice)
+            evaluated += 1
+            if len(buf) >= batch:
+                flush()
+    if buf:
+        flush()
+    if best_sel is None:
+        raise ValueError("no selection of the sites satisfies the constraints with a finite objective")
+    sel = list(best_sel)
+    layout = Layout(name=name, size=size, positions=np.repeat(pos[sel], k, axis=0), axes=ax[sel].reshape(-1, 3),
+                    meta={"status": "optimised", "source": "exact enumeration over the candidate sites",
+                          "sites": [int(site[c]) for c in sel]})
+    return SitesResult(selection=tuple(best_sel), traces_objective=best_f, layout=layout, evaluated=evaluated,
+                       ties=ties, time_s=time.perf_counter() - t0)
