@@ -1,0 +1,419 @@
+"""Run every benchmark item, each in a fresh process, and assemble one JSON object and a table.
+
+Items (the issue's numbering):
+
+1. ``indices``   :func:`layout_opt.benchmarks.indices.run_index_benchmark`
+2. ``optimizer`` :func:`layout_opt.benchmarks.optimizer.run_optimizer_benchmark`, repeated (one run = 20
+   starts of each method from a cold compile cache); medians and spread over the repeats
+3. ``sweep``     :func:`layout_opt.benchmarks.sweep.run_sweep_benchmark`
+4. ``mc``        :func:`layout_opt.benchmarks.sensitivity.run_mc_benchmark`, repeated; medians and spread
+5. memory of each, measured by :func:`layout_opt.benchmarks.memory.run_isolated`
+
+The object holds flat, stable figure names at the top level (``FIGURES`` lists them with their
+meaning; later versions compare with them), the machine (cores, CPU model, memory, library versions,
+load average before and after: the machine may be shared, so the load says how far to trust the
+timings) and every item's full result under ``items``. Nothing here asserts on a time.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import os
+import platform
+import sys
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from .indices import MODELS_TIMED, SIZES, timing_summary
+from .memory import run_isolated
+
+__all__ = ["run_bench", "machine_info", "render_table", "render_markdown", "figure_names", "SCHEMA",
+           "optimizer_item", "mc_item", "ITEMS"]
+
+SCHEMA = "layout-opt-bench/1"
+ITEMS = ("indices", "optimizer", "sweep", "mc")
+_METHODS = (("ipopt", "ipopt"), ("nlopt:LD_SLSQP", "nlopt_slsqp"), ("scipy:SLSQP-fd", "scipy_slsqp_fd"))
+
+
+# -- items 2 and 4: repeated runs of the existing benchmarks ---------------------------------------------
+def _spread(values) -> dict:
+    v = [float(x) for x in values]
+    return {"median": float(np.median(v)), "min": min(v), "max": max(v), "values": v}
+
+
+def optimizer_item(*, quick: bool = False, repeats: int | None = None) -> dict:
+    """``run_optimizer_benchmark`` ``repeats`` times (default 5; quick: 2 runs of 3 starts, model 9 kept).
+
+    The ratio is median(scipy FD time) / min(median IPOPT time, median NLopt time); its spread is the
+    min/max of the per-run ratios. ``speedup_warm`` leaves out compilation (sum of per-start solve times).
+    """
+    from .optimizer import run_optimizer_benchmark
+
+    repeats = repeats or (2 if quick else 5)
+    starts = 3 if quick else 20
+    runs = [run_optimizer_benchmark(starts=starts, quick=False) for _ in range(repeats)]
+    methods = {}
+    for key, _ in _METHODS:
+        rs = [r["methods"][key] for r in runs]
+        methods[key] = {
+            "time": timing_summary([m["time_s"] for m in rs]),
+            "solve_time": timing_summary([m.get("solve_time_s", m["time_s"]) for m in rs]),
+            "success_rate": rs[0]["success_rate"],
+            "successes": [m["successes"] for m in rs],
+            "success_rate_constant": len({m["successes"] for m in rs}) == 1,
+            "best": min(m["best"] for m in rs),
+            "evaluations": rs[0]["evaluations"],
+            "derivatives": rs[0]["derivatives"],
+        }
+    base = methods["scipy:SLSQP-fd"]["time"]["median_s"]
+    fastest = min(methods["ipopt"]["time"]["median_s"], methods["nlopt:LD_SLSQP"]["time"]["median_s"])
+    fastest_warm = min(methods["ipopt"]["solve_time"]["median_s"],
+                       methods["nlopt:LD_SLSQP"]["solve_time"]["median_s"])
+    m9 = [r["model9"] for r in runs]
+    return {
+        "problem": runs[0]["problem"], "starts": starts, "repeats": repeats, "seed": runs[0]["seed"],
+        "target_gdop": runs[0]["target_gdop"], "success_tol": runs[0]["success_tol"],
+        "versions": runs[0]["versions"], "methods": methods,
+        "optimizer_speedup_vs_scipy_fd": base / fastest,
+        "speedup_per_run": _spread([r["optimizer_speedup_vs_scipy_fd"] for r in runs]),
+        "speedup_warm": base / fastest_warm,
+        "fastest": "ipopt" if methods["ipopt"]["time"]["median_s"] <= methods["nlopt:LD_SLSQP"]["time"][
+            "median_s"] else "nlopt:LD_SLSQP",
+        "model9": {"problem": m9[0]["problem"], "solver": m9[0]["solver"],
+                   "time": timing_summary([m["time_s"] for m in m9]),
+                   "successes": m9[0]["successes"], "certified": all(m["certified"] for m in m9)},
+        "target_speedup": 20.0,
+        "runs": runs,
+    }
+
+
+def optimizer_probe(*, quick: bool = False) -> None:
+    from .optimizer import run_optimizer_benchmark
+
+    run_optimizer_benchmark(starts=3, quick=False)
+
+
+_MC_KEYS = ("mc_speedup_vs_loop", "mc_over_floor", "mc_rate_n12", "mc_rate_n96", "mc_speedup_vs_loop_n96",
+            "mc_over_floor_n96")
+
+
+def mc_item(*, quick: bool = False, repeats: int | None = None) -> dict:
+    """``run_mc_benchmark`` ``repeats`` times (default 3, quick 2): medians and min/max of its figures.
+
+    Each run's times are already the best of several interleaved repetitions (see its docstring).
+    """
+    from .sensitivity import run_mc_benchmark
+
+    repeats = repeats or (2 if quick else 3)
+    runs = [run_mc_benchmark(quick=quick) for _ in range(repeats)]
+    out = {"repeats": repeats, "quick": bool(quick), "unit": runs[0]["unit"], "model": runs[0]["model"]}
+    for k in _MC_KEYS:
+        s = _spread([r[k] for r in runs])
+        out[k] = s["median"]
+        out[k + "_spread"] = s
+    for n in ("12", "96"):
+        for k in ("loop_rate", "floor_rate", "vectorised_rate"):
+            out[f"{k}_n{n}"] = float(np.median([r["layouts"][n][k] for r in runs]))
+    out["targets"] = runs[0]["targets"]
+    out["runs"] = runs
+    return out
+
+
+def mc_probe(*, quick: bool = False) -> None:
+    from .sensitivity import run_mc_benchmark
+
+    run_mc_benchmark(quick=True)
+
+
+_TARGETS = {
+    "indices": ("layout_opt.benchmarks.indices:run_index_benchmark", "layout_opt.benchmarks.indices:memory_probe"),
+    "optimizer": ("layout_opt.benchmarks.runner:optimizer_item", "layout_opt.benchmarks.runner:optimizer_probe"),
+    "sweep": ("layout_opt.benchmarks.sweep:run_sweep_benchmark", "layout_opt.benchmarks.sweep:memory_probe"),
+    "mc": ("layout_opt.benchmarks.runner:mc_item", "layout_opt.benchmarks.runner:mc_probe"),
+}
+
+
+# -- the machine ---------------------------------------------------------------------------------------------
+def _cpu_model() -> str | None:
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            for line in fh:
+                if line.lower().startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or None
+
+
+def _mem_total_gib() -> float | None:
+    try:
+        with open("/proc/meminfo", encoding="utf-8") as fh:
+            for line in fh:
+                if line.startswith("MemTotal:"):
+                    return int(line.split()[1]) / 1024.0**2
+    except OSError:
+        pass
+    return None
+
+
+def _versions() -> dict[str, str | None]:
+    from importlib.metadata import PackageNotFoundError, version
+
+    out: dict[str, str | None] = {}
+    for pkg in ("layout-opt", "numpy", "scipy", "casadi", "nlopt", "cvxpy", "pydantic", "matplotlib"):
+        try:
+            out[pkg] = version(pkg)
+        except PackageNotFoundError:
+            out[pkg] = None
+    return out
+
+
+def load_average() -> list[float] | None:
+    try:
+        return [round(x, 2) for x in os.getloadavg()]
+    except OSError:  # pragma: no cover
+        return None
+
+
+def machine_info() -> dict:
+    """Cores, CPU model, memory, OS, Python and library versions, BLAS thread settings."""
+    try:
+        usable = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover
+        usable = os.cpu_count()
+    return {
+        "cpu_model": _cpu_model(),
+        "cores_logical": os.cpu_count(),
+        "cores_usable": usable,
+        "memory_gib": _mem_total_gib(),
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "implementation": platform.python_implementation(),
+        "versions": _versions(),
+        "thread_env": {k: os.environ.get(k) for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                                                      "MKL_NUM_THREADS")},
+    }
+
+
+# -- figures -------------------------------------------------------------------------------------------------
+def _index_figures(r: dict) -> dict:
+    out: dict = {"index_all_agree": r["all_agree"]}
+    for m in MODELS_TIMED:
+        for meth in ("casadi", "numpy", "fd"):
+            for n in SIZES:
+                t = r["timings"][m][meth].get(str(n))
+                out[f"index_calls_per_s_{meth}_m{m}_n{n}"] = None if t is None else t["calls_per_s"]
+            out[f"index_scaling_exponent_{meth}_m{m}"] = r["scaling_exponent"][m].get(meth)
+        for n in SIZES:
+            out[f"index_speedup_numpy_vs_fd_m{m}_n{n}"] = r["speedup_numpy_vs_fd"][m].get(str(n))
+            out[f"index_speedup_casadi_vs_fd_m{m}_n{n}"] = r["speedup_casadi_vs_fd"][m].get(str(n))
+    return out
+
+
+def _optimizer_figures(r: dict) -> dict:
+    out = {"optimizer_speedup_vs_scipy_fd": r["optimizer_speedup_vs_scipy_fd"],
+           "optimizer_speedup_vs_scipy_fd_min": r["speedup_per_run"]["min"],
+           "optimizer_speedup_vs_scipy_fd_max": r["speedup_per_run"]["max"],
+           "optimizer_speedup_vs_scipy_fd_warm": r["speedup_warm"],
+           "optimizer_starts": r["starts"]}
+    for key, short in _METHODS:
+        m = r["methods"][key]
+        out[f"optimizer_time_s_{short}"] = m["time"]["median_s"]
+        out[f"optimizer_success_rate_{short}"] = m["success_rate"]
+    out["optimizer_model9_time_s"] = r["model9"]["time"]["median_s"]
+    out["optimizer_model9_certified"] = r["model9"]["certified"]
+    return out
+
+
+def _sweep_figures(r: dict) -> dict:
+    return {k: r[k] for k in ("sweep_source", "sweep_time_s_1_worker", "sweep_time_s_2_workers",
+                              "sweep_speedup_2_workers", "sweep_parallel_efficiency")} | {
+        "sweep_problems": r.get("problems")}
+
+
+def _mc_figures(r: dict) -> dict:
+    out = {k: r[k] for k in _MC_KEYS}
+    out["mc_loop_rate_n12"] = r["loop_rate_n12"]
+    out["mc_floor_rate_n12"] = r["floor_rate_n12"]
+    return out
+
+
+_FIGURES = {"indices": _index_figures, "optimizer": _optimizer_figures, "sweep": _sweep_figures,
+            "mc": _mc_figures}
+
+
+def _memory_figures(item: str, mem: dict) -> dict:
+    return {f"memory_rss_peak_mib_{item}": mem["rss_peak_mib"], f"memory_rss_item_mib_{item}": mem["rss_item_mib"],
+            f"memory_children_rss_peak_mib_{item}": mem["children_rss_peak_mib"],
+            f"memory_tracemalloc_peak_mib_{item}": mem["tracemalloc_peak_mib"],
+            f"wall_s_{item}": None}
+
+
+def figure_names() -> list[str]:
+    """Every top-level figure name (stable; the keys a later version compares with)."""
+    names = ["schema", "quick", "created_utc", "wall_s", "load_average_start", "load_average_end"]
+    fake_idx = {"all_agree": True, "timings": {m: {k: {} for k in ("casadi", "numpy", "fd")} for m in MODELS_TIMED},
+                "scaling_exponent": {m: {} for m in MODELS_TIMED},
+                "speedup_numpy_vs_fd": {m: {} for m in MODELS_TIMED},
+                "speedup_casadi_vs_fd": {m: {} for m in MODELS_TIMED}}
+    names += list(_index_figures(fake_idx))
+    names += ["optimizer_speedup_vs_scipy_fd", "optimizer_speedup_vs_scipy_fd_min",
+              "optimizer_speedup_vs_scipy_fd_max", "optimizer_speedup_vs_scipy_fd_warm", "optimizer_starts"]
+    for _, short in _METHODS:
+        names += [f"optimizer_time_s_{short}", f"optimizer_success_rate_{short}"]
+    names += ["optimizer_model9_time_s", "optimizer_model9_certified"]
+    names += ["sweep_source", "sweep_time_s_1_worker", "sweep_time_s_2_workers", "sweep_speedup_2_workers",
+              "sweep_parallel_efficiency", "sweep_problems"]
+    names += list(_MC_KEYS) + ["mc_loop_rate_n12", "mc_floor_rate_n12"]
+    for item in ITEMS:
+        names += list(_memory_figures(item, {"rss_peak_mib": 0, "rss_item_mib": 0, "children_rss_peak_mib": 0,
+                                             "tracemalloc_peak_mib": 0}))
+    return names
+
+
+# -- the run -------------------------------------------------------------------------------------------------
+def run_bench(*, quick: bool = False, settings: dict[str, dict] | None = None,
+              progress: Callable[[str], None] | None = None) -> dict:
+    """Run every item in its own process; return the bench object (module docstring).
+
+    Parameters
+    ----------
+    quick : bool
+        Every item's quick setting (same keys, ``"quick": true``; fewer repeats, smaller sweep).
+    settings : dict, optional
+        Extra keyword arguments per item name (e.g. the test suite's even smaller setting).
+    progress : callable, optional
+        ``progress(message)`` before each item (the CLI prints it on stderr).
+    """
+    settings = settings or {}
+    unknown = set(settings) - set(ITEMS)
+    if unknown:
+        raise ValueError(f"unknown benchmark items {sorted(unknown)}; expected some of {list(ITEMS)}")
+    t_start = time.perf_counter()
+    out: dict = {"schema": SCHEMA, "quick": bool(quick),
+                 "created_utc": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+                 "load_average_start": load_average(), "machine": machine_info(),
+                 "command": "layout-opt bench" + (" --quick" if quick else "")}
+    items: dict = {}
+    figures: dict = {}
+    for item in ITEMS:
+        if progress:
+            progress(f"{item} ...")
+        target, probe = _TARGETS[item]
+        kw = {"quick": quick, **settings.get(item, {})}
+        la0 = load_average()
+        res = run_isolated(target, kwargs=kw, probe=probe, probe_kwargs={"quick": quick})
+        items[item] = res["result"] | {"memory": res["memory"], "wall_s": res["wall_s"],
+                                       "load_average_start": la0, "load_average_end": load_average()}
+        figures |= _FIGURES[item](res["result"])
+        figures |= _memory_figures(item, res["memory"])
+        figures[f"wall_s_{item}"] = res["wall_s"]
+    out["wall_s"] = time.perf_counter() - t_start
+    out["load_average_end"] = load_average()
+    out |= figures
+    out["items"] = items
+    out["notes"] = _notes(out)
+    return out
+
+
+def _notes(d: dict) -> list[str]:
+    notes = [
+        "timings are wall clock on the machine described under 'machine'; compare ratios, not absolute "
+        "times, across machines",
+        "load_average_* are os.getloadavg() (1, 5, 15 min) before and after: other processes may have shared "
+        "the cores during the run",
+        "memory_rss_* are ru_maxrss of a fresh process per item (baseline: interpreter + numpy, scipy, casadi, "
+        "nlopt); memory_tracemalloc_peak_mib_* are Python/numpy allocations of each item's smaller probe run "
+        "(C++ heaps of CasADi/IPOPT/NLopt not included); memory_children_* are the sweep's worker processes",
+    ]
+    if d.get("sweep_source", "").startswith("fallback"):
+        notes.append("sweep: the shipped layout_opt.sweep/design card was not used ("
+                     + str(d["items"]["sweep"].get("fallback_reason")) + "); the equivalent run of "
+                     "layout_opt.benchmarks.sweep was timed instead")
+    return notes
+
+
+# -- rendering -----------------------------------------------------------------------------------------------
+def _fmt(x, spec: str = ".3g") -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, (int, float)):
+        return format(x, spec)
+    return str(x)
+
+
+def _ts(t: dict, scale: float = 1.0, unit: str = "s") -> str:
+    return (f"{t['median_s'] * scale:.3g} {unit} [{t['min_s'] * scale:.3g}-{t['max_s'] * scale:.3g}]")
+
+
+def render_table(d: dict) -> str:
+    """The human-readable summary (medians with [min-max] over the repeats)."""
+    m = d["machine"]
+    lines = [f"layout-opt bench{' --quick' if d['quick'] else ''}  ({d['created_utc']}, {d['wall_s']:.0f} s)",
+             f"machine: {m['cpu_model']}, {m['cores_usable']} usable cores, {_fmt(m['memory_gib'], '.1f')} GiB, "
+             f"Python {m['python']}, numpy {m['versions']['numpy']}, casadi {m['versions']['casadi']}, "
+             f"nlopt {m['versions']['nlopt']}, scipy {m['versions']['scipy']}",
+             f"load average (1/5/15 min): start {d['load_average_start']}, end {d['load_average_end']}", ""]
+    idx = d["items"]["indices"]
+    lines.append(f"1. index evaluation: GDOP^2 + gradient, calls/s (median of {idx['repeats']} batches; "
+                 f"values and gradients agree: {_fmt(idx['all_agree'])})")
+    for model in MODELS_TIMED:
+        lines.append(f"   model {model:>2}   " + "".join(f"{'N=' + str(n):>12}" for n in SIZES) + "   exponent")
+        for meth in ("casadi", "numpy", "fd"):
+            row = "".join(f"{_fmt(d.get(f'index_calls_per_s_{meth}_m{model}_n{n}'), '.3g'):>12}" for n in SIZES)
+            lines.append(f"   {meth:<10}{row}   {_fmt(d[f'index_scaling_exponent_{meth}_m{model}'], '.2f'):>8}")
+        row = "".join(f"{_fmt(d.get(f'index_speedup_numpy_vs_fd_m{model}_n{n}'), '.3g'):>12}" for n in SIZES)
+        lines.append(f"   {'numpy/fd x':<10}{row}")
+    lines.append("   (exponent: slope of log time per call vs log N; fd = scipy approx_fprime on the numpy value)")
+    lines.append("")
+    opt = d["items"]["optimizer"]
+    lines.append(f"2. optimiser, {opt['problem']}, {opt['starts']} starts, {opt['repeats']} runs "
+                 f"(time incl. CasADi compile; median [min-max]):")
+    for key, _ in _METHODS:
+        mm = opt["methods"][key]
+        lines.append(f"   {key:<16} {_ts(mm['time']):<34} success {mm['success_rate']:.0%} "
+                     f"({mm['derivatives']})")
+    lines.append(f"   optimizer_speedup_vs_scipy_fd = {d['optimizer_speedup_vs_scipy_fd']:.3g} "
+                 f"[{d['optimizer_speedup_vs_scipy_fd_min']:.3g}-{d['optimizer_speedup_vs_scipy_fd_max']:.3g}] "
+                 f"(target {opt['target_speedup']:g}; without compile {d['optimizer_speedup_vs_scipy_fd_warm']:.3g})")
+    lines.append(f"   model 9 ({opt['model9']['problem']}, ipopt): {_ts(opt['model9']['time'])}, "
+                 f"certified {_fmt(opt['model9']['certified'])}")
+    lines.append("")
+    sw = d["items"]["sweep"]
+    lines.append(f"3. sweep ({d['sweep_source']}; {_fmt(sw.get('problems'))} problems, "
+                 f"{_fmt(sw.get('starts_per_problem'))} starts each, {sw['repeats']} runs):")
+    lines.append(f"   1 worker  {_ts(sw['time_1_worker'])}")
+    lines.append(f"   2 workers {_ts(sw['time_2_workers'])}")
+    lines.append(f"   speedup {d['sweep_speedup_2_workers']:.3g}, parallel efficiency "
+                 f"{d['sweep_parallel_efficiency']:.3g} (target: whole sweep < {sw['target_s']:g} s on 2 cores)")
+    lines.append("")
+    mc = d["items"]["mc"]
+    lines.append(f"4. Monte-Carlo sensitivity (model {mc['model']}, {mc['unit']}; median of {mc['repeats']} runs):")
+    for n in ("12", "96"):
+        sfx = "" if n == "12" else "_n96"
+        lines.append(f"   N={n:<3} vectorised {mc[f'vectorised_rate_n{n}']:.3g}/s, loop {mc[f'loop_rate_n{n}']:.3g}/s, "
+                     f"floor {mc[f'floor_rate_n{n}']:.3g}/s: speedup vs loop {mc['mc_speedup_vs_loop' + sfx]:.3g} "
+                     f"(target {mc['targets']['speedup_vs_loop']:g}), over floor {mc['mc_over_floor' + sfx]:.3g} "
+                     f"(target <= {mc['targets']['over_floor']:g})")
+    lines.append("")
+    lines.append("5. memory per item (fresh process each): peak RSS / above baseline / workers' peak RSS / "
+                 "tracemalloc peak of the probe [MiB]; wall time")
+    for item in ITEMS:
+        lines.append(f"   {item:<10} {_fmt(d[f'memory_rss_peak_mib_{item}'], '.0f'):>6} "
+                     f"{_fmt(d[f'memory_rss_item_mib_{item}'], '.0f'):>6} "
+                     f"{_fmt(d[f'memory_children_rss_peak_mib_{item}'], '.0f'):>6} "
+                     f"{_fmt(d[f'memory_tracemalloc_peak_mib_{item}'], '.3g'):>8}   "
+                     f"{d[f'wall_s_{item}']:.1f} s")
+    return "\n".join(lines) + "\n"
+
+
+def render_markdown(d: dict) -> str:
+    """bench.md: what was run, on what, and the table."""
+    return ("# layout-opt bench\n\n"
+            f"`{d['command']}` at {d['created_utc']} (Python {d['machine']['python']}, "
+            f"{sys.platform}). Full figures in `bench.json` (schema `{d['schema']}`).\n\n"
+            "```\n" + render_table(d) + "```\n\n" + "\n".join(f"- {n}" for n in d["notes"]) + "\n")

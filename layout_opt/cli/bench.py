@@ -1,0 +1,44 @@
+"""``layout-opt bench [--quick] [--out DIR] [--json]``: the performance figures, against the baselines.
+
+Runs :func:`layout_opt.benchmarks.runner.run_bench` (every item in its own process), writes
+DIR/bench.json and DIR/bench.md atomically (an interrupted run leaves the previous results), and
+prints the table (or, with ``--json``, the JSON object) on stdout. Progress goes to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..io import atomic_directory, dump_json
+
+HELP = "measure index evaluation, optimiser, sweep and Monte-Carlo performance against the baselines"
+
+
+def configure(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--quick", action="store_true",
+                   help="a smoke run (< 60 s): same keys, fewer repeats, smaller sweep; marked \"quick\": true")
+    p.add_argument("--out", default="results/bench", metavar="DIR",
+                   help="result directory, replaced whole on success (default: results/bench)")
+    p.add_argument("--json", action="store_true", help="print the JSON object instead of the table")
+
+
+def run(args: argparse.Namespace, *, settings: dict | None = None) -> int:
+    from ..benchmarks.runner import render_markdown, render_table, run_bench
+
+    out = Path(args.out)
+
+    def progress(msg: str) -> None:
+        print(f"bench: {msg}", file=sys.stderr, flush=True)
+
+    data = run_bench(quick=args.quick, settings=settings, progress=progress)
+    with atomic_directory(out) as tmp:
+        (Path(tmp) / "bench.json").write_text(dump_json(data), encoding="utf-8")
+        (Path(tmp) / "bench.md").write_text(render_markdown(data), encoding="utf-8")
+    if args.json:
+        print(dump_json(data), end="")
+    else:
+        print(render_table(data), end="")
+        print(f"written: {out / 'bench.json'}, {out / 'bench.md'}")
+    return 0
