@@ -22,6 +22,7 @@ Structural decisions, made here once:
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 from dataclasses import dataclass, field
@@ -29,10 +30,24 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .geometry import FacePattern, SphereParameterisation, check_units, face_patterns
+from .geometry.constraints import MountConstraints, separation_infeasible
+from .geometry.model9 import Model9SinglePattern, model9_single_patterns, types_of_counts
+from .geometry.mounts import (
+    FACE_NAMES,
+    CubeParameterisation,
+    CylinderParameterisation,
+    PlaneParameterisation,
+    cube_face_patterns,
+    faces_of_counts,
+    mount_radius,
+)
+from .geometry.sites import MAX_SELECTIONS, SiteSet, count_selections
 from .model import MODELS, gdop_indices, lower_bounds
 from .symbolic import EXTRA_TERMS, TERM_NAMES
 
-__all__ = ["DesignProblem", "ProblemError", "SubProblem"]
+__all__ = ["DesignProblem", "ProblemError", "SubProblem", "MOUNTS"]
+
+MOUNTS = ("sphere", "cube", "plane", "cylinder", "sites")
 
 
 class ProblemError(ValueError):
@@ -78,8 +93,22 @@ class DesignProblem:
     isolable : (float, float) or None
         "Every single fault isolable": (smallest angle between parity vectors [deg], smallest
         detectability P_ii) as smooth constraints (layout_opt.redundancy.isolability_function).
-    mount : str
-        Only ``"sphere"`` in this version.
+    mount : {"sphere", "cube", "plane", "cylinder", "sites"}
+        ``size`` is the sphere radius, the cube's half-side, the board's half-length a (|x| <= a) or the
+        cylinder's radius; ``half_width`` is the board's b (|y| <= b), ``height`` the cylinder's h;
+        ``sites`` the candidate sites (:class:`~layout_opt.geometry.sites.SiteSet`).
+    symmetry : str or None
+        Point group name (sphere only): the layout is a union of orbits of seed units
+        (:mod:`layout_opt.geometry.orbits`).
+    min_separation : float or None
+        Smallest distance between two units [m].
+    keep_out : tuple of ((nx, ny, nz), angle_deg)
+        Cones no unit may enter.
+    max_per_face : int or None
+        Cube: at most this many units assigned to one face.
+    max_pieces : int
+        At most this many discrete pieces (cube face patterns, model-9 single-unit type patterns, orbit
+        combinations) are searched, in their stated order; the result says how many of how many.
     certify_tol : float
         A result is certified when the best value is within this of the closed-form bound.
     """
@@ -97,13 +126,21 @@ class DesignProblem:
     description: str = field(default="", compare=False)
     sensitivity: str | None = None
     isolable: tuple[float, float] | None = None
+    half_width: float | None = None
+    height: float | None = None
+    sites: SiteSet | None = None
+    symmetry: str | None = None
+    min_separation: float | None = None
+    keep_out: tuple = ()
+    max_per_face: int | None = None
+    max_pieces: int = 8
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "model", str(self.model))
         object.__setattr__(self, "objective", tuple((str(k), float(w)) for k, w in self.objective))
         object.__setattr__(self, "constraints", tuple((str(k), float(m)) for k, m in self.constraints))
-        if self.mount != "sphere":
-            raise ProblemError(f"unknown mount {self.mount!r}; this version supports: sphere", key="mount")
+        if self.mount not in MOUNTS:
+            raise ProblemError(f"unknown mount {self.mount!r}; expected one of {', '.join(MOUNTS)}", key="mount")
         if not (math.isfinite(self.size) and self.size > 0):
             raise ProblemError(f"size must be a positive length in metres, got {self.size!r}", key="size")
         try:
@@ -137,8 +174,10 @@ class DesignProblem:
                 raise ProblemError(f"max must be a positive number, got {mx!r}", key=f"constraints[{i}].max")
         if self.isolable is not None:
             object.__setattr__(self, "isolable", (float(self.isolable[0]), float(self.isolable[1])))
+        object.__setattr__(self, "keep_out", tuple((tuple(float(v) for v in d), float(b)) for d, b in self.keep_out))
         self._check_terms()
         self._check_model()
+        self._check_mount()
 
     def _check_terms(self) -> None:
         used = {k for k, _ in self.objective} | {k for k, _ in self.constraints}
@@ -169,13 +208,6 @@ class DesignProblem:
                 "where r is non-zero, so only r = 0 would do (use model 6 or 12 with triaxial units)",
                 key="model",
             )
-        if m == "9" and units == "single":
-            raise ProblemError(
-                "model 9 with single units (an enumeration of the support patterns of r and u per sensor) "
-                "is not implemented in this version; use dual units (exact face-point enumeration) or "
-                "model 6, 11 or 12",
-                key="model",
-            )
         if m == "11" and units == "triaxial":
             raise ProblemError(
                 "model 11 assumes u.r = 0 for every sensor; the three axes of a triad cannot all be "
@@ -188,6 +220,111 @@ class DesignProblem:
                 f"axes: {axes} (set axes: tangent)",
                 key="axes",
             )
+
+    def _check_mount(self) -> None:
+        mount, m = self.mount, self.model
+        if mount == "plane" and not (self.half_width and self.half_width > 0):
+            raise ProblemError("a plane board needs half_width: b [m] > 0 (|y| <= b)", key="half_width")
+        if mount == "cylinder" and not (self.height and self.height > 0):
+            raise ProblemError("a cylinder needs height: h [m] > 0", key="height")
+        if mount == "sites" and self.sites is None:
+            raise ProblemError("mount: sites needs a sites: list of candidate points", key="sites")
+        if mount != "sphere" and m == "9" and mount != "sites":
+            raise ProblemError(
+                f"model 9 needs u and r with disjoint coordinate supports; its exact enumeration is implemented "
+                f"on the sphere (and on candidate sites, which are filtered), not on mount: {mount}", key="model")
+        if mount not in ("sphere", "sites") and m == "11":
+            raise ProblemError(
+                f"model 11 assumes u.r = 0 for every sensor, which only tangent axes on the sphere guarantee; "
+                f"not available on mount: {mount}", key="model")
+        if self.symmetry is not None:
+            self._check_symmetry()
+        if self.max_per_face is not None:
+            if mount != "cube":
+                raise ProblemError("max_per_face applies to mount: cube only", key="max_per_face")
+            if self.max_per_face < 1 or 6 * self.max_per_face < self.n_units:
+                raise ProblemError(f"max_per_face = {self.max_per_face} leaves room for at most "
+                                   f"{6 * max(self.max_per_face, 0)} units on the six faces, the problem has "
+                                   f"{self.n_units}", key="max_per_face")
+        if self.max_pieces < 1:
+            raise ProblemError(f"max_pieces must be >= 1, got {self.max_pieces}", key="max_pieces")
+        for i, (d, beta) in enumerate(self.keep_out):
+            if len(d) != 3 or not np.linalg.norm(d) > 0 or not 0 < beta < 180:
+                raise ProblemError(f"a keep-out cone needs a non-zero direction and 0 < angle_deg < 180, got "
+                                   f"{d!r}, {beta!r}", key=f"keep_out[{i}]")
+        if self.min_separation is not None:
+            if not (self.min_separation > 0 and math.isfinite(self.min_separation)):
+                raise ProblemError(f"min_separation must be a positive length [m], got {self.min_separation!r}",
+                                   key="min_separation")
+            why = None
+            if mount != "sites":
+                why = separation_infeasible(self.min_separation, self.n_units, mount, size=self.size,
+                                            radius=self.mount_radius, half_width=self.half_width)
+            if why:
+                raise ProblemError(f"no layout of {self.n_units} units can keep min_separation = "
+                                   f"{self.min_separation:g} m: {why}", key="min_separation")
+        if mount == "sites":
+            if self.symmetry is not None:
+                raise ProblemError("symmetry is not available with mount: sites", key="symmetry")
+            if self.n_units > self.sites.m:
+                raise ProblemError(f"the site list has {self.sites.m} sites, it cannot hold {self.n_units} "
+                                   f"{self.units} units (n = {self.n})", key="sites")
+            total = count_selections(self.sites, self.n_units)
+            if total > MAX_SELECTIONS:
+                raise ProblemError(f"{total} selections of {self.n_units} of the {self.sites.m} sites are too many "
+                                   f"for exact enumeration (limit {MAX_SELECTIONS})", key="sites")
+            if any(len(a) != self.unit_size for sets in self.sites.axes for a in sets):
+                raise ProblemError(f"every allowed axis set of a site must hold {self.unit_size} axes "
+                                   f"({self.units} units)", key="sites")
+            if self.objective_terms - {"p_gdop", "w_gdop", "gdop"} or self.constraints or self.isolable:
+                raise ProblemError("mount: sites supports p_gdop, w_gdop and gdop objectives without index "
+                                   "constraints in this version", key="objective")
+
+    def _check_symmetry(self) -> None:
+        from .geometry.orbits import symmetric_counts
+        from .geometry.symmetry import point_group
+
+        if self.mount != "sphere":
+            raise ProblemError(f"symmetry is implemented on the sphere only, not on mount: {self.mount}",
+                               key="symmetry")
+        try:
+            point_group(self.symmetry)
+        except ValueError as exc:
+            raise ProblemError(str(exc), key="symmetry") from None
+        if self.model == "9" and self.units == "triaxial":
+            return
+        if not self._symmetric_pieces_raw():
+            counts = symmetric_counts(self.symmetry, self.units, self.axes, n_max=max(48, 2 * self.n))
+            listed = ", ".join(map(str, counts)) if counts else "none"
+            raise ProblemError(
+                f"n = {self.n} is not a sum of orbit sizes x unit size for {self.units} units with {self.axes} "
+                f"axes under {self.symmetry}" + (" that model 9 keeps exact" if self.model == "9" else "")
+                + f"; possible n up to {max(48, 2 * self.n)}: {listed}", key="n")
+
+    @property
+    def unit_size(self) -> int:
+        return {"single": 1, "dual": 2, "triaxial": 3}[self.units]
+
+    @property
+    def n_units(self) -> int:
+        return self.n // self.unit_size
+
+    @property
+    def objective_terms(self) -> set[str]:
+        return {k for k, _ in self.objective}
+
+    @property
+    def mount_radius(self) -> float:
+        """Largest |r| [m] on the mount (for sites: the farthest site)."""
+        if self.mount == "sites":
+            return float(max(np.linalg.norm(p) for p in self.sites.points))
+        return mount_radius(self.mount, self.size, half_width=self.half_width, height=self.height)
+
+    @property
+    def mount_constraints(self) -> MountConstraints:
+        return MountConstraints(min_separation=self.min_separation,
+                                keep_out=tuple((tuple(map(float, d)), float(b)) for d, b in self.keep_out),
+                                unit_size=self.unit_size, size=self.size)
 
     # -- structure ------------------------------------------------------------------------------
     @property
@@ -208,7 +345,40 @@ class DesignProblem:
                 "model 11's effective indices were optimised (model 12's bound is only approached as an "
                 "infimum by layouts with u.r != 0)"
             )
-        if self.model == "9":
+        if self.model == "9" and self.units == "single" and self.mount == "sphere" and self.symmetry is None:
+            done, total = self.pattern_counts()
+            out.append(
+                "model 9 is exact only with every squared-rate coefficient zero: each single sensor is a face "
+                "type (r = +-a e_k, u in the orthogonal coordinate plane) or a ring type (r on the great circle "
+                "orthogonal to e_k, u = e_k); the type-count patterns up to the octahedral group were searched "
+                f"most balanced first: {done} of {total}"
+                + (" (all: exact)" if done == total else " (not all: a value above the bound is the best found, "
+                   "not a proof)")
+            )
+        if self.mount == "cube":
+            done, total = self.pattern_counts()
+            out.append(
+                "cube: each unit's face is a discrete choice; face-count patterns up to the cube's 48 symmetries "
+                f"were enumerated and searched most balanced first: {done} of {total}"
+                + (" (all)" if done == total else "") + "; in-face positions in [-1, 1]^2 (edges and corners "
+                "included), bound with the corner radius sqrt(3) a"
+            )
+        if self.mount == "plane":
+            out.append("plane board: " + plane_resolution_note(self.units, self.axes))
+        if self.mount == "cylinder":
+            out.append("cylinder: units on the lateral surface (end caps not used); bound with the corner radius "
+                       "sqrt(R^2 + h^2/4)")
+        if self.symmetry is not None:
+            done, total = self.pattern_counts()
+            out.append(
+                f"symmetry {self.symmetry}: the layout is a union of orbits of seed units; each orbit type's seed "
+                "is restricted to the fixed set of its stabiliser; orbit combinations holding n sensors searched "
+                f"(most free parameters first): {done} of {total}"
+            )
+        if self.mount == "sites":
+            out.append("sites: every selection of distinct sites with one allowed axis set each was evaluated "
+                       "(exact enumeration): the best is the global optimum over the site list")
+        if self.model == "9" and self.units == "dual" and self.symmetry is None:
             out.append(
                 "model 9 is exact only with every squared-rate coefficient zero; for dual units this puts "
                 "each unit at a face point +-a e_k with both axes in the orthogonal coordinate plane; all "
@@ -225,12 +395,17 @@ class DesignProblem:
             out.append(("sensitivity", self.sensitivity))
         if self.isolable is not None:
             out.append(("isolable", self.isolable))
+        if self.mount_constraints.active and self.mount != "sites":
+            out.append(("mount", self.mount_constraints))
         return tuple(out)
 
     @property
     def n_constraint_rows(self) -> int:
         """Rows of c(theta) <= 0: one per epsilon constraint, N + 1 for the isolability constraint."""
-        return len(self.constraints) + (self.n + 1 if self.isolable is not None else 0)
+        rows = len(self.constraints) + (self.n + 1 if self.isolable is not None else 0)
+        if self.mount != "sites":
+            rows += self.mount_constraints.n_rows(self.n)
+        return rows
 
     def compile(self, piece: SubProblem):
         """The compiled CasADi functions of one piece (cached per process)."""
@@ -269,8 +444,81 @@ class DesignProblem:
     def sphere_param(self) -> SphereParameterisation:
         return SphereParameterisation(self.n, self.size, self.units, self.axes)
 
+    def _symmetric_pieces_raw(self) -> list[SubProblem]:
+        """Every orbit combination holding n sensors (model 9: only orbit types that keep it exact)."""
+        from .geometry.orbits import SymmetricParameterisation, orbit_combinations, orbit_types
+        from .model import evaluate_model
+
+        types = orbit_types(self.symmetry, self.units, self.axes)
+        allowed = set(range(len(types)))
+        if self.model == "9":
+            # a type is kept when its members are model-9 exact at random parameters: the squared-rate
+            # coefficients are algebraic in the parameters, so vanishing at random points means vanishing
+            # on the whole (irreducible) family with probability 1
+            rng = np.random.default_rng(12345)
+            keep = set()
+            for i, t in enumerate(types):
+                par = SymmetricParameterisation(self.unit_size * t.size, self.size, self.units, self.axes,
+                                                self.symmetry, (i,))
+                if all(evaluate_model(par.layout(par.random(rng)), "9").valid for _ in range(3)):
+                    keep.add(i)
+            allowed = keep
+        out = []
+        for combo in orbit_combinations(self.symmetry, self.units, self.axes, self.n):
+            if not set(combo) <= allowed:
+                continue
+            par = SymmetricParameterisation(self.n, self.size, self.units, self.axes, self.symmetry, combo)
+            label = f"{self.symmetry} orbits " + " + ".join(f"{types[i].size}[type {i}]" for i in combo)
+            out.append(SubProblem(label, par, self.compiled_model, self._bound_traces()))
+        return out
+
+    def _bound_traces(self) -> float:
+        b = self.bound_indices()
+        return float(sum(w * b[k] ** 2 for k, w in self.objective)) if self.objective_terms <= set(b) else -math.inf
+
+    def pattern_counts(self) -> tuple[int, int]:
+        """(pieces searched, pieces in the exact enumeration) for the discrete part of the problem."""
+        return len(self.subproblems()), len(self._all_pieces())
+
+    def _all_pieces(self) -> list[SubProblem]:
+        return list(_all_pieces(self))
+
     def subproblems(self) -> tuple[SubProblem, ...]:
-        """The smooth pieces, in the order a start visits them (increasing floor)."""
+        """The smooth pieces, in the order a start visits them (see :func:`_all_pieces`)."""
+        pieces = _all_pieces(self)
+        if self.model == "9" and self.units == "dual" and self.symmetry is None:
+            return pieces  # exact floors prune soundly: every pattern is kept
+        return pieces[: self.max_pieces]
+
+    def _pieces_uncached(self) -> tuple[SubProblem, ...]:
+        if self.mount == "sites":
+            return ()
+        if self.symmetry is not None:
+            return tuple(self._symmetric_pieces_raw())
+        floor = self._bound_traces()
+        if self.mount == "cube":
+            out = []
+            for counts in cube_face_patterns(self.n_units, max_per_face=self.max_per_face):
+                par = CubeParameterisation(self.n, self.size, self.units, self.axes, faces_of_counts(counts))
+                label = "cube faces " + " ".join(f"{FACE_NAMES[f]}:{c}" for f, c in enumerate(counts) if c)
+                out.append(SubProblem(label, par, self.compiled_model, floor))
+            return tuple(out)
+        if self.mount == "plane":
+            par = PlaneParameterisation(self.n, self.size, self.half_width, self.units, self.axes)
+            return (SubProblem("plane", par, self.compiled_model, -math.inf),)
+        if self.mount == "cylinder":
+            par = CylinderParameterisation(self.n, self.size, self.height, self.units, self.axes)
+            return (SubProblem("cylinder", par, self.compiled_model, -math.inf),)
+        if self.model == "9" and self.units == "single":
+            out = []
+            for counts in model9_single_patterns(self.n):
+                par = Model9SinglePattern(types_of_counts(counts), self.size)
+                label = "types " + " ".join(f"{_TYPE_NAMES[t]}:{c}" for t, c in enumerate(counts) if c)
+                out.append(SubProblem(label, par, "9", floor))
+            return tuple(out)
+        return self._sphere_pieces()
+
+    def _sphere_pieces(self) -> tuple[SubProblem, ...]:
         if self.model == "9":
             pieces = []
             for pts in face_patterns(self.n // 2):
@@ -287,13 +535,21 @@ class DesignProblem:
 
     # -- certificates ---------------------------------------------------------------------------
     def bound_indices(self) -> dict[str, float]:
-        """Closed-form lower bounds of the three indices for |r| <= a and these units."""
-        b = lower_bounds(self.n, units="triaxial" if self.units == "triaxial" else "single")
+        """Closed-form lower bounds of the indices for |r| <= R (the mount's bounding radius) and these units.
+
+        The trace argument of :func:`layout_opt.model.lower_bounds` with rho = R / a: tr A = N,
+        tr D = sum (|r_i|^2 - (u_i . r_i)^2) / a^2 <= rho^2 N (triads: 2 rho^2 N / 3), so w'GDOP >=
+        3 / (rho sqrt N); the cube has rho = sqrt 3 (corners), the board sqrt(a^2 + b^2) / a, the cylinder
+        sqrt(R^2 + h^2 / 4) / R, sites max |r_site| / a. Attained only if every sensor sits at |r| = R
+        with u perpendicular to r and A, D isotropic, B = 0.
+        """
+        rho = self.mount_radius / self.size
+        b = lower_bounds(self.n, radius_ratio=rho, units="triaxial" if self.units == "triaxial" else "single")
         out = {"p_gdop": b.p_gdop, "w_gdop": b.w_gdop, "gdop": b.gdop}
         # after one failure N - 1 unit axes remain (tr A = N - 1, tr D <= N - 1, and for triads still
         # tr D <= 2N/3): GDOP^2 >= 9/(N-1) + max(9/(N-1), 27/(2N) for triads)
         m = self.n - 1
-        tw = 9.0 / m if self.units != "triaxial" else max(9.0 / m, 27.0 / (2 * self.n))
+        tw = (9.0 / m if self.units != "triaxial" else max(9.0 / m, 27.0 / (2 * self.n))) / rho**2
         out["worst_failure_gdop"] = math.sqrt(9.0 / m + tw) if m > 0 else math.inf
         out["sensitivity"] = 0.0  # no closed form: the trivial bound (a sensitivity objective is never certified)
         return out
@@ -331,10 +587,56 @@ class DesignProblem:
                if self.isolable is not None else []),
             "sensitivity": None if self.sensitivity is None else json.loads(self.sensitivity),
             "certify_tol": self.certify_tol,
+            "mount_parameters": self._mount_dict(),
+            "bounding_radius": self.mount_radius,
+            "symmetry": self.symmetry,
+            "min_separation": self.min_separation,
+            "keep_out": [{"direction": list(d), "angle_deg": b} for d, b in self.keep_out],
+            "max_per_face": self.max_per_face,
+            "max_pieces": self.max_pieces,
         }
+
+    def _mount_dict(self) -> dict:
+        out: dict = {"size": self.size}
+        if self.mount == "plane":
+            out["half_width"] = self.half_width
+        if self.mount == "cylinder":
+            out["height"] = self.height
+        if self.mount == "sites":
+            out["sites"] = [{"point": list(p), "axes": [list(map(list, a)) for a in sets]}
+                            for p, sets in zip(self.sites.points, self.sites.axes, strict=True)]
+        return out
 
 
 _FACE_NAMES = ("+x", "-x", "+y", "-y", "+z", "-z")
+_TYPE_NAMES = ("+x", "-x", "+y", "-y", "+z", "-z", "ring-x", "ring-y", "ring-z")
+
+
+@functools.lru_cache(maxsize=32)
+def _all_pieces(problem: DesignProblem) -> tuple[SubProblem, ...]:
+    return problem._pieces_uncached()
+
+
+def plane_resolution_note(units: str, axes: str) -> str:
+    """Which unknowns a planar array (z = 0) resolves under each model, from ranks of a generic layout."""
+    from .geometry.mounts import PlaneParameterisation
+    from .model import MODELS, evaluate_model
+
+    k = {"single": 1, "dual": 2, "triaxial": 3}[units]
+    n = 12 * k
+    par = PlaneParameterisation(n, 1.0, 0.7, units, axes)
+    lay = par.layout(par.random(np.random.default_rng(7)))
+    parts = []
+    for m in ("6", "9", "12"):
+        rep = evaluate_model(lay, m)
+        names = MODELS[m].unknowns
+        bad = [u for u, ok in zip(names, rep.identifiable, strict=True) if not ok]
+        parts.append(f"model {m}: rank {rep.rank} of {len(names)}"
+                     + (f", not identifiable: {', '.join(bad)}" if bad else ", all identifiable"))
+    return (f"generic {units} units with {axes} axes (z = 0 for every r): " + "; ".join(parts)
+            + " (with r_z = 0 the w_y w_z column u_z r_y equals the alpha_x column (r x u)_x = r_y u_z, and "
+            "the w_x w_z column u_z r_x equals minus the alpha_y column; in-plane axes, u_z = 0, leave f_z and "
+            "alpha_x, alpha_y unobserved)")
 
 
 def _pattern_indices(pat: FacePattern) -> dict[str, float]:

@@ -187,7 +187,8 @@ def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
     """Build and compile the objective sum_k w_k T_k and constraints T_j - max_j^2 <= 0.
 
     T_k is the squared index (trace) of term k (INDEX_NAMES, or EXTRA_TERMS built from ``extras``).
-    ``extras`` is hashable data: ``(("sensitivity", json_of_section), ("isolable", (deg, detect)))``.
+    ``extras`` is hashable data: ``(("sensitivity", json_of_section), ("isolable", (deg, detect)),
+    ("mount", MountConstraints))``.
     Cached per process (all arguments are hashable frozen data), so a worker compiles once.
     """
     import casadi as ca
@@ -214,6 +215,8 @@ def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
     if "isolable" in extra:
         deg, det = extra["isolable"]
         parts.append(isolability_constraints(x, u, model, param.size, deg, det))
+    if "mount" in extra:  # mounting constraints (layout_opt.geometry.constraints.MountConstraints)
+        parts.append(extra["mount"].sx(x))
     g = ca.vertcat(*parts) if parts else ca.SX(0, 1)
     n_cons = int(g.shape[0])
     cons = ca.Function("cons", [theta], [g, ca.jacobian(g, theta)]) if n_cons else None

@@ -15,6 +15,13 @@
     certify_tol: 1.0e-6          # optional: certified when best - bound <= this
     references: [layouts/x.yaml] # optional: layout files (relative to this file) evaluated as start points
     solver: {name: ipopt, starts: 20, seed: 0, workers: 1, options: {}}
+    # mounts (issue 4): cube (size = half-side a), plane (half_width: b, board |x| <= a, |y| <= b, z = 0),
+    # cylinder (size = radius R, height: h, lateral surface), sites (sites: [{point: [x, y, z], axes: [...]}])
+    symmetry: Oh                 # optional point group (sphere): union of orbits of seed units
+    min_separation: 0.01         # optional [m] between units
+    keep_out: [{direction: [0, 0, 1], angle_deg: 30}]   # optional cones no unit may enter
+    max_per_face: 2              # optional (cube)
+    max_pieces: 8                # discrete pieces searched (cube face patterns, model-9 type patterns, orbits)
     sensitivity: {...}           # optional: installation-error settings (`layout-opt sensitivity` and the
                                  # `sensitivity` objective term); validated here too
     # objective terms: p_gdop, w_gdop, gdop, sensitivity (first-order installation-error RMS [m/s^2]),
@@ -35,7 +42,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 
 from ..errors import InputError
 from ..problem import DesignProblem, ProblemError
-from .common import as_nonnegative, as_positive, read_yaml_mapping, validate_model
+from .common import as_nonnegative, as_positive, as_vector3, read_yaml_mapping, validate_model
 
 __all__ = ["ProblemFile", "SolverSpec", "load_problem", "load_problem_file", "problem_from_mapping"]
 
@@ -87,6 +94,43 @@ class ConstraintSpec(BaseModel):
         return self
 
 
+class KeepOutSpec(BaseModel):
+    """A cone no unit may enter: axis ``direction`` (any length) and half-angle ``angle_deg``."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    direction: Any
+    angle_deg: Any
+
+    @field_validator("direction", mode="before")
+    @classmethod
+    def _dir(cls, v: Any) -> list[float]:
+        return as_vector3(v, nonzero=True)
+
+    @field_validator("angle_deg", mode="before")
+    @classmethod
+    def _angle(cls, v: Any) -> float:
+        x = as_positive(v, "cone half-angle [deg]")
+        if x >= 180:
+            raise ValueError(f"expected a half-angle below 180 degrees, got {v!r}")
+        return x
+
+
+class SiteSpec(BaseModel):
+    """A candidate site: ``point`` [m] and optionally the allowed ``axes`` (single units: a list of vectors;
+    dual / triaxial units: a list of axis sets, each a list of 2 / 3 orthogonal vectors)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    point: Any
+    axes: list[Any] | None = None
+
+    @field_validator("point", mode="before")
+    @classmethod
+    def _point(cls, v: Any) -> list[float]:
+        return as_vector3(v)
+
+
 class SolverSpec(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
@@ -106,7 +150,15 @@ class ProblemFile(BaseModel):
     description: str = ""
     n: int = Field(ge=1)
     size: Any
-    mount: Literal["sphere"] = "sphere"
+    mount: Literal["sphere", "cube", "plane", "cylinder", "sites"] = "sphere"
+    half_width: Any = None
+    height: Any = None
+    sites: list[SiteSpec] | None = None
+    symmetry: str | None = None
+    min_separation: Any = None
+    keep_out: list[KeepOutSpec] = Field(default_factory=list)
+    max_per_face: int | None = Field(default=None, ge=1)
+    max_pieces: int = Field(default=8, ge=1)
     units: Literal["single", "dual", "triaxial"]
     axes: Literal["free", "tangent", "aligned"]
     model: Any = "6"
@@ -129,7 +181,12 @@ class ProblemFile(BaseModel):
     @field_validator("size", mode="before")
     @classmethod
     def _size(cls, v: Any) -> float:
-        return as_positive(v, "sphere radius a [m]")
+        return as_positive(v, "a [m]: sphere radius, cube half-side, board half-length or cylinder radius")
+
+    @field_validator("half_width", "height", "min_separation", mode="before")
+    @classmethod
+    def _lengths(cls, v: Any) -> float | None:
+        return None if v is None else as_positive(v, "length [m]")
 
     @field_validator("certify_tol", mode="before")
     @classmethod
@@ -182,6 +239,9 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
     iso = [c.isolable for c in spec.constraints if c.isolable is not None]
     if len(iso) > 1:
         raise InputError("at most one isolable constraint", file=file, key="constraints")
+    sites = _sites(spec, file) if spec.sites is not None else None
+    if spec.sites is not None and spec.mount != "sites":
+        raise InputError("sites: applies to mount: sites only", file=file, key="sites")
     try:
         problem = DesignProblem(
             name=spec.name, n=spec.n, size=spec.size, units=spec.units, axes=spec.axes, model=spec.model,
@@ -190,6 +250,10 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
             mount=spec.mount, certify_tol=spec.certify_tol, description=spec.description,
             sensitivity=sens_json,
             isolable=(iso[0].min_angle_deg, iso[0].min_detectability) if iso else None,
+            half_width=spec.half_width, height=spec.height, sites=sites, symmetry=spec.symmetry,
+            min_separation=spec.min_separation,
+            keep_out=tuple((tuple(k.direction), k.angle_deg) for k in spec.keep_out),
+            max_per_face=spec.max_per_face, max_pieces=spec.max_pieces,
         )
     except ProblemError as exc:
         raise InputError(str(exc), file=file, key=exc.key) from None
@@ -207,6 +271,41 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
         key = "solver.name" if "unknown solver" in str(exc) or "does not support" in str(exc) else "solver.options"
         raise InputError(str(exc), file=file, key=key) from None
     return problem, spec.solver, list(spec.references)
+
+
+def _sites(spec: ProblemFile, file: str | None):
+    """The SiteSet of the ``sites:`` list (axes normalised; default axis sets per unit kind)."""
+    import numpy as np
+
+    from ..geometry.sites import SiteSet, default_site_axes
+
+    k = {"single": 1, "dual": 2, "triaxial": 3}[spec.units]
+    points, axes = [], []
+    for i, site in enumerate(spec.sites):
+        points.append(tuple(site.point))
+        if site.axes is None:
+            axes.append(default_site_axes(spec.units))
+            continue
+        sets = []
+        for j, entry in enumerate(site.axes):
+            key = f"sites[{i}].axes[{j}]"
+            try:
+                vecs = [as_vector3(entry, nonzero=True)] if k == 1 else [as_vector3(v, nonzero=True) for v in entry]
+            except (ValueError, TypeError):
+                what = "a vector [x, y, z]" if k == 1 else f"a list of {k} vectors"
+                raise InputError(f"expected {what} ({spec.units} units), got {entry!r}", file=file, key=key) from None
+            if len(vecs) != k:
+                raise InputError(f"expected {k} axes per set ({spec.units} units), got {len(vecs)}", file=file, key=key)
+            u = np.array(vecs) / np.linalg.norm(vecs, axis=1, keepdims=True)
+            if np.max(np.abs(u @ u.T - np.eye(k))) > 1e-6:
+                raise InputError("the axes of a set must be mutually orthogonal", file=file, key=key)
+            sets.append(tuple(tuple(float(x) for x in v) for v in u))
+        if not sets:
+            raise InputError("an empty axes list leaves the site unusable", file=file, key=f"sites[{i}].axes")
+        axes.append(tuple(sets))
+    if not points:
+        raise InputError("the site list is empty", file=file, key="sites")
+    return SiteSet(tuple(points), tuple(axes))
 
 
 def load_problem(path: str | Path) -> tuple[DesignProblem, SolverSpec]:

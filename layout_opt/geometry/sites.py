@@ -9,7 +9,8 @@ smallest objective over all selections is the global optimum over the site list,
 exact (``proof: enumeration``) whether or not it reaches the closed-form bound of the continuous mount.
 Selections are enumerated up to ``max_selections`` (an error above that: use the convex relaxation
 :func:`layout_opt.relax.relax` for larger lists). Sites excluded by keep-out cones are removed
-first and pairs closer than ``min_separation`` are never selected together (exact filters).
+first, pairs closer than ``min_separation`` are never selected together, and under models 9 and 11
+only candidates for which the model is exact are kept (exact filters).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model import Layout, observation_matrix
+from ..model import Layout, observation_matrix, rate_coefficients
 
 __all__ = ["SiteSet", "default_site_axes", "enumerate_sites", "SitesResult", "count_selections"]
 
@@ -116,6 +117,12 @@ def enumerate_sites(sites: SiteSet, n: int, units: str, size: float, model: str,
         ang = np.degrees(np.arccos(np.clip(pos @ nv / np.where(nrm > 0, nrm, 1.0), -1, 1)))
         keep &= ang >= beta
     lay = Layout(name="cand", size=size, positions=np.repeat(pos, k, axis=0), axes=ax.reshape(-1, 3))
+    if model in ("9", "11"):  # keep only candidates for which the model is exact (its ignored terms vanish)
+        q = rate_coefficients(lay.positions, lay.axes).reshape(len(site), k, 6) / size
+        ur = np.einsum("ij,ij->i", lay.positions, lay.axes).reshape(len(site), k) / size
+        exact = (np.all(np.abs(q[:, :, :3]) < 1e-9, axis=(1, 2)) if model == "9"
+                 else np.all(np.abs(ur) < 1e-9, axis=1))
+        keep &= exact
     rows = observation_matrix(lay, model).reshape(len(site), k, -1)
     infos = np.einsum("cki,ckj->cij", rows, rows)
     p = infos.shape[1]

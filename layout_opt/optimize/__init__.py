@@ -18,7 +18,7 @@ from ..geometry import FacePattern
 from ..model import Layout
 from ..problem import DesignProblem, SubProblem
 from .multistart import piece_point, run_starts, start_seeds
-from .results import NUISANCE_RCOND, STATUSES, LocalResult, OptimizeResult, StartResult
+from .results import NUISANCE_RCOND, STATUSES, LocalResult, OptimizeResult, StartResult  # noqa: F401
 from .solvers import SOLVERS, check_options, get_solver, solver_versions
 
 __all__ = [
@@ -76,6 +76,8 @@ def optimize(
     opts = check_options(solver, options, n_constraints=problem.n_constraint_rows)
     seeds = start_seeds(seed, starts)
     t0 = time.perf_counter()
+    if problem.mount == "sites":
+        return _optimize_sites(problem, solver, opts, seed, starts, workers, t0)
     done, interrupted = run_starts(problem, solver, opts, seeds, workers=workers, progress=progress)
     elapsed = time.perf_counter() - t0
     finite = [s for s in done if math.isfinite(s.objective)]
@@ -107,7 +109,73 @@ def optimize(
         problem=problem, solver=solver, options=opts, seed=int(seed), n_starts=int(starts),
         starts=tuple(done), best=best, best_layout=layout, bound=bound, certified=certified, gap=gap,
         partial=interrupted, workers=int(workers), time_s=elapsed, versions=solver_versions(),
-        notes=tuple(notes), degenerate=degenerate,
+        notes=tuple(notes), degenerate=degenerate, facts=_facts(problem, layout),
+    )
+
+
+def _facts(problem: DesignProblem, layout: Layout | None, **extra) -> dict:
+    """Mount facts of the best layout: bounding radius, indices normalised by it, constraint report, pieces.
+
+    The w'GDOP and GDOP of a layout depend on the normalising length: with R in place of a the moment-arm
+    columns scale by a / R, so w'GDOP_R = w'GDOP_a R / a. Normalising by each layout's own bounding radius
+    compares layouts on different mounts fairly (a cube's corners lie at sqrt(3) a, which a comparison by
+    half-side a rewards); the closed-form bound 3 / sqrt(N) then holds for w'GDOP_R on every mount.
+    """
+    from ..geometry.constraints import constraint_report
+    from ..model import evaluate_model
+
+    done, total = problem.pattern_counts()
+    out: dict = {"mount": problem.mount, "mount_bounding_radius": problem.mount_radius,
+                 "pieces_searched": done, "pieces_total": total, **extra}
+    if layout is not None:
+        r = float(layout.bounding_radius)
+        ind = evaluate_model(layout.replace(size=r), problem.model).indices
+        out["layout_bounding_radius"] = r
+        out["indices_normalised_by_bounding_radius"] = {"p_gdop": ind.p_gdop, "w_gdop": ind.w_gdop,
+                                                        "gdop": ind.gdop}
+        cons = problem.mount_constraints
+        if cons.active:
+            out["mount_constraints"] = constraint_report(cons, layout.positions)
+        if problem.symmetry is not None:
+            from ..geometry.symmetry import is_invariant, point_group
+
+            out["invariant_under_group"] = bool(is_invariant(layout.positions, layout.axes,
+                                                             point_group(problem.symmetry), tol=1e-7))
+    return out
+
+
+def _optimize_sites(problem: DesignProblem, solver: str, opts: dict, seed: int, starts: int, workers: int,
+                    t0: float) -> OptimizeResult:
+    """Exact enumeration over the site list (deterministic: one record, whatever the starts)."""
+    from ..geometry.sites import enumerate_sites
+    from ..model import evaluate_model
+
+    res = enumerate_sites(problem.sites, problem.n, problem.units, problem.size, problem.model, problem.objective,
+                          min_separation=problem.min_separation, keep_out=problem.keep_out,
+                          name=problem.name)
+    rep = evaluate_model(res.layout, problem.model)
+    ind = {"p_gdop": rep.indices.p_gdop, "w_gdop": rep.indices.w_gdop, "gdop": rep.indices.gdop}
+    value = problem.value_of(ind)
+    status = "converged" if math.isfinite(value) else "infeasible"
+    start = StartResult(
+        index=0, seed=int(seed), status=status,
+        message=f"exact enumeration of {res.evaluated} selections ({res.ties} within 1e-9 of the optimum)",
+        objective=value, indices=ind, piece="sites " + " ".join(str(s) for s in res.layout.meta["sites"]),
+        theta=tuple(float(c) for c in res.selection), grad_norm=0.0, max_violation=0.0, pieces_solved=1,
+        pieces_pruned=0, iterations=0, evaluations=res.evaluated, time_s=res.time_s,
+    )
+    bound = problem.bound()
+    bound = bound if math.isfinite(bound) else None
+    gap = None if bound is None else value - bound
+    notes = list(problem.notes)
+    if problem.model == "9" and not rep.valid:  # pragma: no cover - candidates are filtered in the problem
+        notes.append(f"the selected sites are not model-9 exact: {rep.reason}")
+    return OptimizeResult(
+        problem=problem, solver="enumeration", options=opts, seed=int(seed), n_starts=int(starts),
+        starts=(start,), best=start, best_layout=res.layout, bound=bound,
+        certified=bool(gap is not None and gap <= problem.certify_tol), gap=gap, partial=False,
+        workers=int(workers), time_s=time.perf_counter() - t0, versions=solver_versions(), notes=tuple(notes),
+        facts=_facts(problem, res.layout, exact=True, selections_evaluated=res.evaluated, optimal_ties=res.ties),
     )
 
 
@@ -131,6 +199,24 @@ class Stationarity:
 
 
 def _piece_of(problem: DesignProblem, layout: Layout) -> SubProblem:
+    from ..geometry.model9 import Model9SinglePattern
+    from ..geometry.mounts import CubeParameterisation
+
+    if problem.symmetry is not None or problem.mount == "sites":
+        raise ValueError("reference layouts are evaluated on the unconstrained parameterisation only "
+                         "(not with symmetry or mount: sites)")
+    if problem.mount == "cube":
+        faces = []
+        for x in layout.positions[:: problem.unit_size] / problem.size:
+            k = int(np.argmax(np.abs(x)))
+            faces.append(2 * k + (0 if x[k] > 0 else 1))
+        par = CubeParameterisation(problem.n, problem.size, problem.units, problem.axes, tuple(faces))
+        return SubProblem("cube", par, problem.compiled_model, -math.inf)
+    if problem.mount in ("plane", "cylinder"):
+        return problem.subproblems()[0]
+    if problem.model == "9" and problem.units == "single":
+        pat = Model9SinglePattern.of_layout(layout)
+        return SubProblem("types", pat, "9", -math.inf)
     if problem.model == "9":
         pat = FacePattern.of_layout(layout)
         return SubProblem("faces " + " ".join(("+x", "-x", "+y", "-y", "+z", "-z")[c] for c in pat.points),

@@ -70,8 +70,8 @@ def run_start(problem, solver: str, options: dict, seed: int, index: int) -> Sta
     best_f = math.inf
     solved = pruned = iters = evals = 0
     for piece in _pieces(problem):
-        if piece.floor >= best_f - 1e-12:
-            pruned += 1  # its exact floor already reaches the best value: cannot do better
+        if piece.floor >= best_f - 1e-9 * max(1.0, abs(best_f)):
+            pruned += 1  # its floor (a lower bound on the piece) already reaches the best value: cannot do better
             continue
         compiled = problem.compile(piece)
         x0 = piece.param.random(rng)
@@ -94,7 +94,8 @@ def run_start(problem, solver: str, options: dict, seed: int, index: int) -> Sta
         return StartResult(
             index=index, seed=seed, status="infeasible",
             message="no face-point pattern can satisfy the constraints: their angle-independent 6-column "
-                    "indices, lower bounds of model 9's, already exceed the caps",
+                    "indices, lower bounds of model 9's, already exceed the caps" if problem.model == "9"
+                    else "the problem has no piece to solve",
             objective=inf, indices={"p_gdop": inf, "w_gdop": inf, "gdop": inf}, piece="none", theta=(),
             grad_norm=inf, max_violation=inf, pieces_solved=0, pieces_pruned=0, iterations=0, evaluations=0,
             time_s=time.perf_counter() - t0, nuisance_rcond=1.0,

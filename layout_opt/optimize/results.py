@@ -114,7 +114,9 @@ class OptimizeResult:
     ``gap`` is best - bound otherwise. ``partial`` marks an interrupted run (finished starts only).
     ``degenerate`` is True when the best layout's nuisance block is nearly rank-deficient
     (``nuisance_rcond`` below :data:`NUISANCE_RCOND`): the value is then an infimum approached by
-    ill-conditioned layouts, never certified, and ``notes`` says so.
+    ill-conditioned layouts, never certified, and ``notes`` says so. ``facts`` holds the mount's and
+    the best layout's bounding radius, the indices normalised by it, the mounting-constraint report
+    (achieved separation, keep-out angles, violations) and how many discrete pieces were searched.
     """
 
     problem: Any
@@ -134,6 +136,7 @@ class OptimizeResult:
     versions: dict[str, str]
     notes: tuple[str, ...] = field(default=())
     degenerate: bool = False
+    facts: dict[str, Any] = field(default_factory=dict)  # mount facts: bounding radius, normalised indices, ...
 
     @property
     def success_count(self) -> int:

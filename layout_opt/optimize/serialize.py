@@ -63,6 +63,7 @@ def result_dict(result: OptimizeResult, *, references: list[dict] | None = None)
         "gap": result.gap,
         "reached_bound": result.success_count,
         "notes": list(result.notes),
+        "mount_facts": dict(result.facts),
         "references": references or [],
         "starts": [s.to_dict() for s in result.starts],
     }
