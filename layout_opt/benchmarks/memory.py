@@ -92,12 +92,13 @@ def _child(request: dict) -> dict:
 
 
 def run_isolated(target: str, *, kwargs: dict | None = None, probe: str | None = None,
-                 probe_kwargs: dict | None = None, timeout: float | None = None) -> dict:
+                 probe_kwargs: dict | None = None, timeout: float | None = None,
+                 env: dict[str, str] | None = None) -> dict:
     """Run ``target(**kwargs)`` (a ``"module:function"`` returning a JSON-able dict) in a fresh process.
 
     Returns ``{"result": <its dict>, "memory": {...} (module docstring), "wall_s": <seconds>}``.
     The child's own stdout/stderr (e.g. CasADi warnings) is captured, not shown; a failing child
-    raises RuntimeError with the tail of its stderr.
+    raises RuntimeError with the tail of its stderr. ``env``: variables added to the child's environment.
     """
     request = {"target": target, "kwargs": kwargs or {}, "probe": probe, "probe_kwargs": probe_kwargs or {}}
     fd, path = tempfile.mkstemp(prefix="layout-opt-bench-", suffix=".json")
@@ -105,7 +106,7 @@ def run_isolated(target: str, *, kwargs: dict | None = None, probe: str | None =
     try:
         proc = subprocess.run(
             [sys.executable, "-m", "layout_opt.benchmarks.memory", json.dumps(request), path],
-            capture_output=True, text=True, timeout=timeout, check=False,
+            capture_output=True, text=True, timeout=timeout, check=False, env={**os.environ, **(env or {})},
         )
         if proc.returncode != 0:
             tail = "\n".join(proc.stderr.strip().splitlines()[-15:])

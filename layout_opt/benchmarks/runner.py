@@ -34,6 +34,10 @@ __all__ = ["run_bench", "machine_info", "render_table", "render_markdown", "figu
 
 SCHEMA = "layout-opt-bench/1"
 ITEMS = ("indices", "optimizer", "sweep", "mc")
+# One BLAS thread per process unless the user set otherwise: on a shared 2-core machine a multi-threaded
+# OpenBLAS spinning against other processes made scipy's SLSQP ~10x slower per evaluation (measured:
+# 1.3 ms vs 0.13 ms at load 5), which would inflate the baseline and every ratio against it.
+BLAS_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 _METHODS = (("ipopt", "ipopt"), ("nlopt:LD_SLSQP", "nlopt_slsqp"), ("scipy:SLSQP-fd", "scipy_slsqp_fd"))
 
 
@@ -192,8 +196,7 @@ def machine_info() -> dict:
         "python": platform.python_version(),
         "implementation": platform.python_implementation(),
         "versions": _versions(),
-        "thread_env": {k: os.environ.get(k) for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
-                                                      "MKL_NUM_THREADS")},
+        "thread_env_of_parent": {k: os.environ.get(k) for k in BLAS_THREAD_VARS},
     }
 
 
@@ -253,7 +256,7 @@ def _memory_figures(item: str, mem: dict) -> dict:
 
 def figure_names() -> list[str]:
     """Every top-level figure name (stable; the keys a later version compares with)."""
-    names = ["schema", "quick", "created_utc", "wall_s", "load_average_start", "load_average_end"]
+    names = ["schema", "quick", "created_utc", "wall_s", "load_average_start", "load_average_end", "child_env"]
     fake_idx = {"all_agree": True, "timings": {m: {k: {} for k in ("casadi", "numpy", "fd")} for m in MODELS_TIMED},
                 "scaling_exponent": {m: {} for m in MODELS_TIMED},
                 "speedup_numpy_vs_fd": {m: {} for m in MODELS_TIMED},
@@ -296,6 +299,8 @@ def run_bench(*, quick: bool = False, settings: dict[str, dict] | None = None,
                  "created_utc": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
                  "load_average_start": load_average(), "machine": machine_info(),
                  "command": "layout-opt bench" + (" --quick" if quick else "")}
+    child_env = {k: os.environ.get(k, "1") for k in BLAS_THREAD_VARS}
+    out["child_env"] = child_env
     items: dict = {}
     figures: dict = {}
     for item in ITEMS:
@@ -304,7 +309,7 @@ def run_bench(*, quick: bool = False, settings: dict[str, dict] | None = None,
         target, probe = _TARGETS[item]
         kw = {"quick": quick, **settings.get(item, {})}
         la0 = load_average()
-        res = run_isolated(target, kwargs=kw, probe=probe, probe_kwargs={"quick": quick})
+        res = run_isolated(target, kwargs=kw, probe=probe, probe_kwargs={"quick": quick}, env=child_env)
         items[item] = res["result"] | {"memory": res["memory"], "wall_s": res["wall_s"],
                                        "load_average_start": la0, "load_average_end": load_average()}
         figures |= _FIGURES[item](res["result"])
@@ -327,6 +332,9 @@ def _notes(d: dict) -> list[str]:
         "memory_rss_* are ru_maxrss of a fresh process per item (baseline: interpreter + numpy, scipy, casadi, "
         "nlopt); memory_tracemalloc_peak_mib_* are Python/numpy allocations of each item's smaller probe run "
         "(C++ heaps of CasADi/IPOPT/NLopt not included); memory_children_* are the sweep's worker processes",
+        "every item ran with " + ", ".join(f"{k}={v}" for k, v in d["child_env"].items())
+        + " (single-threaded BLAS per process unless set otherwise: a multi-threaded OpenBLAS competing with "
+        "other processes slowed scipy's SLSQP ~10x on this machine)",
     ]
     if d.get("sweep_source", "").startswith("fallback"):
         notes.append("sweep: the shipped layout_opt.sweep/design card was not used ("
@@ -368,6 +376,9 @@ def render_table(d: dict) -> str:
             lines.append(f"   {meth:<10}{row}   {_fmt(d[f'index_scaling_exponent_{meth}_m{model}'], '.2f'):>8}")
         row = "".join(f"{_fmt(d.get(f'index_speedup_numpy_vs_fd_m{model}_n{n}'), '.3g'):>12}" for n in SIZES)
         lines.append(f"   {'numpy/fd x':<10}{row}")
+        cells = [t for meth in idx["timings"][model].values() for t in meth.values()]
+        worst = max((t["max_s"] - t["min_s"]) / t["median_s"] for t in cells)
+        lines.append(f"   {'':<10}(spread: (max-min)/median of a cell <= {worst:.0%})")
     lines.append("   (exponent: slope of log time per call vs log N; fd = scipy approx_fprime on the numpy value)")
     lines.append("")
     opt = d["items"]["optimizer"]
@@ -401,13 +412,15 @@ def render_table(d: dict) -> str:
                      f"(target <= {mc['targets']['over_floor']:g})")
     lines.append("")
     lines.append("5. memory per item (fresh process each): peak RSS / above baseline / workers' peak RSS / "
-                 "tracemalloc peak of the probe [MiB]; wall time")
+                 "tracemalloc peak of the probe [MiB]; wall time; 1-min load before -> after")
     for item in ITEMS:
+        la = [d["items"][item].get(k) for k in ("load_average_start", "load_average_end")]
+        la_txt = " -> ".join("-" if v is None else f"{v[0]:.2f}" for v in la)
         lines.append(f"   {item:<10} {_fmt(d[f'memory_rss_peak_mib_{item}'], '.0f'):>6} "
                      f"{_fmt(d[f'memory_rss_item_mib_{item}'], '.0f'):>6} "
                      f"{_fmt(d[f'memory_children_rss_peak_mib_{item}'], '.0f'):>6} "
                      f"{_fmt(d[f'memory_tracemalloc_peak_mib_{item}'], '.3g'):>8}   "
-                     f"{d[f'wall_s_{item}']:.1f} s")
+                     f"{d[f'wall_s_{item}']:>6.1f} s   {la_txt}")
     return "\n".join(lines) + "\n"
 
 
