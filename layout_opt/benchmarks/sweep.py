@@ -3,7 +3,10 @@
 Two sources, recorded in ``sweep_source``:
 
 * ``run_sweep``: :func:`layout_opt.sweep.run_sweep` on ``problems/sweeps/design-card.yaml``, when the
-  sweep module and the file exist (the shipped sweep, its own starts);
+  sweep module and the file exist (the shipped sweep, its own starts). Every timed run is a fresh
+  process (cold compile caches, as a user's command): ``workers=1`` is run_sweep's inline path,
+  ``workers=2`` its spawn process pool, whose start-up is inside the timing; the time is the wall
+  clock around ``run_sweep`` (loading the file and importing are outside);
 * ``fallback``: the equivalent multi-problem run built here from the design card's families that this
   version's :class:`~layout_opt.problem.DesignProblem` can express (sphere mount only: sphere-free,
   sphere-tangent, sphere-dual with even N, triaxial with N = 9, 12, 15, 18, and the model-9-valid
@@ -13,8 +16,8 @@ Two sources, recorded in ``sweep_source``:
   :func:`layout_opt.optimize.optimize` with ``starts`` starts inline; tasks are submitted largest N
   first (longest-processing-time order, so the last task is short).
 
-A timing is the wall clock from creating the pool (process start-up and imports included: a user pays
-them) to the last result. The parallel efficiency is ``median(t_1) / (2 median(t_2))`` (1 = perfect).
+A fallback timing is the wall clock from creating the pool (process start-up and imports included: a
+user pays them) to the last result. The parallel efficiency is ``median(t_1) / (2 median(t_2))`` (1 = perfect).
 1- and 2-worker runs are interleaved, so a change of machine load affects both alike.
 """
 
@@ -77,29 +80,34 @@ def _time_pool(problems: list, workers: int, starts: int, seed: int) -> tuple[fl
     return time.perf_counter() - t0, results
 
 
-def _shipped_sweep():
-    """(run, reason): a callable workers -> None running the shipped sweep, or None and why not."""
+def _shipped_sweep_missing() -> str:
+    """Why the shipped sweep cannot be timed ("" when it can)."""
     if not DESIGN_CARD.is_file():
-        return None, f"{DESIGN_CARD.relative_to(DESIGN_CARD.parents[2])} does not exist"
+        return f"{DESIGN_CARD.relative_to(DESIGN_CARD.parents[2])} does not exist"
     try:
         mod = importlib.import_module("layout_opt.sweep")
     except ModuleNotFoundError as exc:
-        return None, f"layout_opt.sweep not importable ({exc})"
-    run = getattr(mod, "run_sweep", None)
-    loader = getattr(mod, "load_sweep", None)
-    if loader is None:
-        try:
-            loader = getattr(importlib.import_module("layout_opt.config.sweep"), "load_sweep", None)
-        except ModuleNotFoundError:
-            loader = None
-    if run is None or loader is None:
-        return None, "layout_opt.sweep has no run_sweep/load_sweep"
-    spec = loader(DESIGN_CARD)
-    return (lambda workers: run(spec, workers=workers)), ""
+        return f"layout_opt.sweep not importable ({exc})"
+    if not (hasattr(mod, "run_sweep") and hasattr(mod, "load_sweep")):
+        return "layout_opt.sweep has no run_sweep/load_sweep"
+    return ""
+
+
+def timed_shipped_run(*, workers: int) -> dict:
+    """One timed ``run_sweep(load_sweep(design-card.yaml), workers=workers)`` (run in a fresh process)."""
+    from ..sweep import load_sweep, run_sweep
+
+    spec = load_sweep(DESIGN_CARD)
+    t0 = time.perf_counter()
+    res = run_sweep(spec, workers=workers)
+    dt = time.perf_counter() - t0
+    return {"time_s": dt, "problems": len(spec.tasks), "starts_per_problem": spec.tasks[0].starts,
+            "certified": sum(bool(r.certified) for r in res.rows), "executor": res.executor,
+            "sum_task_time_s": sum(r.time_s for r in res.rows)}
 
 
 def run_sweep_benchmark(*, quick: bool = False, repeats: int | None = None, starts: int | None = None,
-                        seed: int = 0, force_fallback: bool = False) -> dict:
+                        seed: int = 0, force_fallback: bool = False, max_problems: int | None = None) -> dict:
     """Total sweep time with 1 and 2 workers (median and spread of ``repeats`` runs) and the efficiency.
 
     Parameters
@@ -107,38 +115,50 @@ def run_sweep_benchmark(*, quick: bool = False, repeats: int | None = None, star
     quick : bool
         The fallback with N in (9, 10, 12) only, 2 starts, 1 repeat (the shipped sweep is never used).
     repeats : int, optional
-        Runs per worker count (default 3, quick 1).
+        Runs per worker count (default: 2 of the shipped sweep, 3 of the fallback; quick 1).
     starts : int, optional
         Starts per problem of the fallback (default 4, quick 2).
     seed : int
         Run seed of every problem.
     force_fallback : bool
         Time the fallback even if the shipped sweep exists.
+    max_problems : int, optional
+        Keep only the first (largest) problems of the fallback (the test suite's smoke setting).
     """
-    repeats = repeats or (1 if quick else 3)
+    shipped = "quick run" if quick else "forced" if force_fallback else _shipped_sweep_missing() or None
+    repeats = repeats or (1 if quick else 2 if shipped is None else 3)
     starts = starts or (2 if quick else 4)
-    run, reason = (None, "quick run") if (quick or force_fallback) else _shipped_sweep()
     out: dict = {"quick": bool(quick), "repeats": repeats, "workers_timed": [1, 2]}
     times: dict[int, list[float]] = {1: [], 2: []}
-    per_problem: list[dict] = []
-    if run is not None:
+    if shipped is None:
+        from .memory import run_isolated
+
         out["sweep_source"] = "run_sweep:problems/sweeps/design-card.yaml"
+        out["how"] = ("each run in a fresh process (cold caches): workers=1 runs inline, workers=2 in run_sweep's "
+                      "spawn process pool (pool start-up included)")
+        runs = []
         for _ in range(repeats):
             for w in (1, 2):
-                t0 = time.perf_counter()
-                run(w)
-                times[w].append(time.perf_counter() - t0)
-        out["problems"] = None
+                r = run_isolated("layout_opt.benchmarks.sweep:timed_shipped_run", kwargs={"workers": w})
+                times[w].append(r["result"]["time_s"])
+                runs.append({"workers": w, **r["result"], "memory": r["memory"]})
+        out["runs"] = runs
+        out["problems"] = runs[0]["problems"]
+        out["starts_per_problem"] = runs[0]["starts_per_problem"]
+        out["certified"] = runs[0]["certified"]
+        out["sum_task_time_s"] = runs[0]["sum_task_time_s"]
     else:
-        problems = fallback_problems(quick=quick)
+        problems = fallback_problems(quick=quick)[:max_problems]
         out["sweep_source"] = "fallback:optimize-in-ProcessPoolExecutor"
-        out["fallback_reason"] = reason
+        out["fallback_reason"] = shipped
+        out["how"] = "each run a fresh spawn ProcessPoolExecutor of 1 or 2 workers (start-up included)"
         out["families"] = [{"family": f, "units": u, "axes": a, "model": m,
                             "n": [n for n in ns if not quick or n in QUICK_N]} for f, u, a, m, ns in FAMILIES]
         out["families_missing"] = list(FAMILIES_MISSING)
         out["starts_per_problem"] = starts
         out["seed"] = seed
         out["problems"] = len(problems)
+        per_problem: list[dict] = []
         for _ in range(repeats):
             for w in (1, 2):
                 t, res = _time_pool(problems, w, starts, seed)
