@@ -160,3 +160,21 @@ def test_bench_quick_through_main(tmp_path, capsys):
 def test_bench_rejects_unknown_options(capsys):
     assert main(["bench", "--fast"]) == 2
     assert "unrecognized arguments" in capsys.readouterr().err
+
+
+def test_sweep_item_times_run_sweep_when_it_exists(tmp_path):
+    pytest.importorskip("layout_opt.sweep")
+    from layout_opt.benchmarks.sweep import run_sweep_benchmark
+
+    card = tmp_path / "tiny.yaml"
+    card.write_text(
+        "name: tiny\nbase: {name: b, n: 12, size: 0.035, mount: sphere, units: dual, axes: tangent, model: '6'}\n"
+        "solver: {name: ipopt, starts: 1, seed: 0}\n"
+        "families:\n  - label: dual\n    set: {units: dual, axes: tangent}\n    n: [10, 12]\n")
+    res = run_sweep_benchmark(repeats=1, card=str(card))
+    assert res["sweep_source"] == f"run_sweep:{card}"
+    assert res["problems"] == 2 and res["starts_per_problem"] == 1
+    assert [r["workers"] for r in res["runs"]] == [1, 2]
+    assert "process pool" in res["runs"][1]["executor"] and res["runs"][0]["executor"] == "inline"
+    assert res["sweep_parallel_efficiency"] == pytest.approx(
+        res["sweep_time_s_1_worker"] / (2 * res["sweep_time_s_2_workers"]))

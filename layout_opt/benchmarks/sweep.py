@@ -80,10 +80,10 @@ def _time_pool(problems: list, workers: int, starts: int, seed: int) -> tuple[fl
     return time.perf_counter() - t0, results
 
 
-def _shipped_sweep_missing() -> str:
+def _shipped_sweep_missing(card: Path) -> str:
     """Why the shipped sweep cannot be timed ("" when it can)."""
-    if not DESIGN_CARD.is_file():
-        return f"{DESIGN_CARD.relative_to(DESIGN_CARD.parents[2])} does not exist"
+    if not card.is_file():
+        return f"{card} does not exist"
     try:
         mod = importlib.import_module("layout_opt.sweep")
     except ModuleNotFoundError as exc:
@@ -93,11 +93,14 @@ def _shipped_sweep_missing() -> str:
     return ""
 
 
-def timed_shipped_run(*, workers: int) -> dict:
-    """One timed ``run_sweep(load_sweep(design-card.yaml), workers=workers)`` (run in a fresh process)."""
+def timed_shipped_run(*, workers: int, card: str | None = None) -> dict:
+    """One timed ``run_sweep(load_sweep(card), workers=workers)`` (run in a fresh process).
+
+    ``card`` defaults to the design card, ``problems/sweeps/design-card.yaml``.
+    """
     from ..sweep import load_sweep, run_sweep
 
-    spec = load_sweep(DESIGN_CARD)
+    spec = load_sweep(card or DESIGN_CARD)
     t0 = time.perf_counter()
     res = run_sweep(spec, workers=workers)
     dt = time.perf_counter() - t0
@@ -107,7 +110,8 @@ def timed_shipped_run(*, workers: int) -> dict:
 
 
 def run_sweep_benchmark(*, quick: bool = False, repeats: int | None = None, starts: int | None = None,
-                        seed: int = 0, force_fallback: bool = False, max_problems: int | None = None) -> dict:
+                        seed: int = 0, force_fallback: bool = False, max_problems: int | None = None,
+                        card: str | None = None) -> dict:
     """Total sweep time with 1 and 2 workers (median and spread of ``repeats`` runs) and the efficiency.
 
     Parameters
@@ -124,8 +128,11 @@ def run_sweep_benchmark(*, quick: bool = False, repeats: int | None = None, star
         Time the fallback even if the shipped sweep exists.
     max_problems : int, optional
         Keep only the first (largest) problems of the fallback (the test suite's smoke setting).
+    card : str, optional
+        Another sweep file instead of the design card (tests).
     """
-    shipped = "quick run" if quick else "forced" if force_fallback else _shipped_sweep_missing() or None
+    card_path = Path(card) if card else DESIGN_CARD
+    shipped = "quick run" if quick else "forced" if force_fallback else _shipped_sweep_missing(card_path) or None
     repeats = repeats or (1 if quick else 2 if shipped is None else 3)
     starts = starts or (2 if quick else 4)
     out: dict = {"quick": bool(quick), "repeats": repeats, "workers_timed": [1, 2]}
@@ -133,13 +140,15 @@ def run_sweep_benchmark(*, quick: bool = False, repeats: int | None = None, star
     if shipped is None:
         from .memory import run_isolated
 
-        out["sweep_source"] = "run_sweep:problems/sweeps/design-card.yaml"
+        out["sweep_source"] = ("run_sweep:problems/sweeps/design-card.yaml" if card_path == DESIGN_CARD
+                               else f"run_sweep:{card_path}")
         out["how"] = ("each run in a fresh process (cold caches): workers=1 runs inline, workers=2 in run_sweep's "
                       "spawn process pool (pool start-up included)")
         runs = []
         for _ in range(repeats):
             for w in (1, 2):
-                r = run_isolated("layout_opt.benchmarks.sweep:timed_shipped_run", kwargs={"workers": w})
+                r = run_isolated("layout_opt.benchmarks.sweep:timed_shipped_run",
+                                 kwargs={"workers": w, "card": str(card_path)})
                 times[w].append(r["result"]["time_s"])
                 runs.append({"workers": w, **r["result"], "memory": r["memory"]})
         out["runs"] = runs
