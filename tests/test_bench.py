@@ -178,3 +178,15 @@ def test_sweep_item_times_run_sweep_when_it_exists(tmp_path):
     assert "process pool" in res["runs"][1]["executor"] and res["runs"][0]["executor"] == "inline"
     assert res["sweep_parallel_efficiency"] == pytest.approx(
         res["sweep_time_s_1_worker"] / (2 * res["sweep_time_s_2_workers"]))
+
+
+def test_sweep_item_falls_back_when_run_sweep_fails(tmp_path):
+    pytest.importorskip("layout_opt.sweep")
+    from layout_opt.benchmarks.sweep import run_sweep_benchmark
+
+    card = tmp_path / "broken.yaml"
+    card.write_text("name: broken\nfamilies: 3\n")  # loads as YAML, fails validation in the child
+    res = run_sweep_benchmark(repeats=1, card=str(card), max_problems=1, starts=1)
+    assert res["sweep_source"].startswith("fallback")
+    assert res["fallback_reason"].startswith("run_sweep failed")
+    assert res["problems"] == 1 and res["time_1_worker"]["repeats"] == 1

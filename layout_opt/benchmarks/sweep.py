@@ -132,51 +132,18 @@ def run_sweep_benchmark(*, quick: bool = False, repeats: int | None = None, star
         Another sweep file instead of the design card (tests).
     """
     card_path = Path(card) if card else DESIGN_CARD
-    shipped = "quick run" if quick else "forced" if force_fallback else _shipped_sweep_missing(card_path) or None
-    repeats = repeats or (1 if quick else 2 if shipped is None else 3)
-    starts = starts or (2 if quick else 4)
-    out: dict = {"quick": bool(quick), "repeats": repeats, "workers_timed": [1, 2]}
-    times: dict[int, list[float]] = {1: [], 2: []}
-    if shipped is None:
-        from .memory import run_isolated
-
-        out["sweep_source"] = ("run_sweep:problems/sweeps/design-card.yaml" if card_path == DESIGN_CARD
-                               else f"run_sweep:{card_path}")
-        out["how"] = ("each run in a fresh process (cold caches): workers=1 runs inline, workers=2 in run_sweep's "
-                      "spawn process pool (pool start-up included)")
-        runs = []
-        for _ in range(repeats):
-            for w in (1, 2):
-                r = run_isolated("layout_opt.benchmarks.sweep:timed_shipped_run",
-                                 kwargs={"workers": w, "card": str(card_path)})
-                times[w].append(r["result"]["time_s"])
-                runs.append({"workers": w, **r["result"], "memory": r["memory"]})
-        out["runs"] = runs
-        out["problems"] = runs[0]["problems"]
-        out["starts_per_problem"] = runs[0]["starts_per_problem"]
-        out["certified"] = runs[0]["certified"]
-        out["sum_task_time_s"] = runs[0]["sum_task_time_s"]
-    else:
-        problems = fallback_problems(quick=quick)[:max_problems]
-        out["sweep_source"] = "fallback:optimize-in-ProcessPoolExecutor"
-        out["fallback_reason"] = shipped
-        out["how"] = "each run a fresh spawn ProcessPoolExecutor of 1 or 2 workers (start-up included)"
-        out["families"] = [{"family": f, "units": u, "axes": a, "model": m,
-                            "n": [n for n in ns if not quick or n in QUICK_N]} for f, u, a, m, ns in FAMILIES]
-        out["families_missing"] = list(FAMILIES_MISSING)
-        out["starts_per_problem"] = starts
-        out["seed"] = seed
-        out["problems"] = len(problems)
-        per_problem: list[dict] = []
-        for _ in range(repeats):
-            for w in (1, 2):
-                t, res = _time_pool(problems, w, starts, seed)
-                times[w].append(t)
-                if w == 1 and not per_problem:
-                    per_problem = res
-        out["per_problem_1_worker"] = per_problem
-        out["certified"] = sum(r["certified"] for r in per_problem)
-        out["sum_task_time_s"] = sum(r["time_s"] for r in per_problem)
+    why_not = "quick run" if quick else "forced" if force_fallback else _shipped_sweep_missing(card_path)
+    out: dict = {"quick": bool(quick), "workers_timed": [1, 2]}
+    times = None
+    if not why_not:
+        try:
+            times = _shipped_times(out, card_path, repeats or 2)
+        except RuntimeError as exc:  # the sweep module failed: time the fallback and say why
+            why_not = "run_sweep failed: " + str(exc).strip().splitlines()[-1][:300]
+            out = {"quick": bool(quick), "workers_timed": [1, 2]}
+    if times is None:
+        times = _fallback_times(out, repeats or (1 if quick else 3), starts or (2 if quick else 4), seed,
+                                quick=quick, max_problems=max_problems, reason=why_not)
     out["time_1_worker"] = timing_summary(times[1])
     out["time_2_workers"] = timing_summary(times[2])
     t1, t2 = out["time_1_worker"]["median_s"], out["time_2_workers"]["median_s"]
@@ -186,6 +153,55 @@ def run_sweep_benchmark(*, quick: bool = False, repeats: int | None = None, star
     out["sweep_parallel_efficiency"] = t1 / (2.0 * t2)
     out["target_s"] = 120.0
     return out
+
+
+def _shipped_times(out: dict, card_path: Path, repeats: int) -> dict[int, list[float]]:
+    from .memory import run_isolated
+
+    out["sweep_source"] = ("run_sweep:problems/sweeps/design-card.yaml" if card_path == DESIGN_CARD
+                           else f"run_sweep:{card_path}")
+    out["how"] = ("each run in a fresh process (cold caches): workers=1 runs inline, workers=2 in run_sweep's "
+                  "spawn process pool (pool start-up included)")
+    out["repeats"] = repeats
+    times: dict[int, list[float]] = {1: [], 2: []}
+    runs = []
+    for _ in range(repeats):
+        for w in (1, 2):
+            r = run_isolated("layout_opt.benchmarks.sweep:timed_shipped_run",
+                             kwargs={"workers": w, "card": str(card_path)})
+            times[w].append(r["result"]["time_s"])
+            runs.append({"workers": w, **r["result"], "memory": r["memory"]})
+    out["runs"] = runs
+    for k in ("problems", "starts_per_problem", "certified", "sum_task_time_s"):
+        out[k] = runs[0][k]
+    return times
+
+
+def _fallback_times(out: dict, repeats: int, starts: int, seed: int, *, quick: bool, max_problems: int | None,
+                    reason: str) -> dict[int, list[float]]:
+    problems = fallback_problems(quick=quick)[:max_problems]
+    out["sweep_source"] = "fallback:optimize-in-ProcessPoolExecutor"
+    out["fallback_reason"] = reason
+    out["how"] = "each run a fresh spawn ProcessPoolExecutor of 1 or 2 workers (start-up included)"
+    out["repeats"] = repeats
+    out["families"] = [{"family": f, "units": u, "axes": a, "model": m,
+                        "n": [n for n in ns if not quick or n in QUICK_N]} for f, u, a, m, ns in FAMILIES]
+    out["families_missing"] = list(FAMILIES_MISSING)
+    out["starts_per_problem"] = starts
+    out["seed"] = seed
+    out["problems"] = len(problems)
+    times: dict[int, list[float]] = {1: [], 2: []}
+    per_problem: list[dict] = []
+    for _ in range(repeats):
+        for w in (1, 2):
+            t, res = _time_pool(problems, w, starts, seed)
+            times[w].append(t)
+            if w == 1 and not per_problem:
+                per_problem = res
+    out["per_problem_1_worker"] = per_problem
+    out["certified"] = sum(r["certified"] for r in per_problem)
+    out["sum_task_time_s"] = sum(r["time_s"] for r in per_problem)
+    return times
 
 
 def memory_probe(*, quick: bool = False) -> None:
