@@ -125,6 +125,8 @@ def test_run_isolated_reports_memory_and_propagates_failures():
 def _check_bench_object(data: dict, out_dir) -> None:
     missing = [k for k in figure_names() if k not in data]
     assert not missing, missing
+    unlisted = set(data) - set(figure_names()) - {"machine", "command", "items", "notes"}
+    assert not unlisted, unlisted  # every top-level figure is a listed, stable name
     assert data["quick"] is True
     assert set(data["items"]) == set(ITEMS)
     assert data["index_all_agree"] is True
