@@ -281,7 +281,7 @@ class DesignProblem:
                                    "constraints in this version", key="objective")
 
     def _check_symmetry(self) -> None:
-        from .geometry.orbits import symmetric_counts
+        from .geometry.orbits import orbit_types
         from .geometry.symmetry import point_group
 
         if self.mount != "sphere":
@@ -294,7 +294,12 @@ class DesignProblem:
         if self.model == "9" and self.units == "triaxial":
             return
         if not self._symmetric_pieces_raw():
-            counts = symmetric_counts(self.symmetry, self.units, self.axes, n_max=max(48, 2 * self.n))
+            sizes = {orbit_types(self.symmetry, self.units, self.axes)[i].size for i in self._allowed_types()}
+            n_max = max(48, 2 * self.n)
+            reach = {0}
+            for _ in range(n_max):
+                reach |= {r + z for r in reach for z in sizes if r + z <= n_max // self.unit_size}
+            counts = sorted(self.unit_size * r for r in reach if r > 0)
             listed = ", ".join(map(str, counts)) if counts else "none"
             raise ProblemError(
                 f"n = {self.n} is not a sum of orbit sizes x unit size for {self.units} units with {self.axes} "
@@ -447,6 +452,21 @@ class DesignProblem:
     def _symmetric_pieces_raw(self) -> list[SubProblem]:
         """Every orbit combination holding n sensors (model 9: only orbit types that keep it exact)."""
         from .geometry.orbits import SymmetricParameterisation, orbit_combinations, orbit_types
+
+        types = orbit_types(self.symmetry, self.units, self.axes)
+        allowed = self._allowed_types()
+        out = []
+        for combo in orbit_combinations(self.symmetry, self.units, self.axes, self.n):
+            if not set(combo) <= allowed:
+                continue
+            par = SymmetricParameterisation(self.n, self.size, self.units, self.axes, self.symmetry, combo)
+            label = f"{self.symmetry} orbits " + " + ".join(f"{types[i].size}[type {i}]" for i in combo)
+            out.append(SubProblem(label, par, self.compiled_model, self._bound_traces()))
+        return out
+
+    def _allowed_types(self) -> set[int]:
+        """Orbit types usable for this problem (model 9: those whose members keep it exact)."""
+        from .geometry.orbits import SymmetricParameterisation, orbit_types
         from .model import evaluate_model
 
         types = orbit_types(self.symmetry, self.units, self.axes)
@@ -463,14 +483,7 @@ class DesignProblem:
                 if all(evaluate_model(par.layout(par.random(rng)), "9").valid for _ in range(3)):
                     keep.add(i)
             allowed = keep
-        out = []
-        for combo in orbit_combinations(self.symmetry, self.units, self.axes, self.n):
-            if not set(combo) <= allowed:
-                continue
-            par = SymmetricParameterisation(self.n, self.size, self.units, self.axes, self.symmetry, combo)
-            label = f"{self.symmetry} orbits " + " + ".join(f"{types[i].size}[type {i}]" for i in combo)
-            out.append(SubProblem(label, par, self.compiled_model, self._bound_traces()))
-        return out
+        return allowed
 
     def _bound_traces(self) -> float:
         b = self.bound_indices()

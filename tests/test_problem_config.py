@@ -42,7 +42,8 @@ def _err(change: dict, *, drop: tuple = ()) -> str:
 
 
 CASES = [
-    ({"colour": "red"}, "prob.yaml: colour: unknown key (allowed: name, description, n, size, mount, units, axes, "
+    ({"colour": "red"}, "prob.yaml: colour: unknown key (allowed: name, description, n, size, mount, half_width, "
+                        "height, sites, symmetry, min_separation, keep_out, max_per_face, max_pieces, units, axes, "
                         "model, objective, constraints, certify_tol, references, solver, sensitivity)"),
     ({"n": 11}, "prob.yaml: n: n = 11 is not a multiple of the unit size 2 (units: dual)"),
     ({"n": 10, "units": "triaxial", "axes": "free", "model": "6"},
@@ -56,10 +57,9 @@ CASES = [
      "prob.yaml: model: model 9 needs every squared-rate coefficient u_ij r_ij - u.r to vanish, i.e. u and r "
      "with disjoint non-zero coordinates; a triad has a non-zero component along every coordinate where r is "
      "non-zero, so only r = 0 would do (use model 6 or 12 with triaxial units)"),
-    ({"units": "single", "axes": "free"},
-     "prob.yaml: model: model 9 with single units (an enumeration of the support patterns of r and u per "
-     "sensor) is not implemented in this version; use dual units (exact face-point enumeration) or model 6, "
-     "11 or 12"),
+    ({"mount": "cube"},
+     "prob.yaml: model: model 9 needs u and r with disjoint coordinate supports; its exact enumeration is "
+     "implemented on the sphere (and on candidate sites, which are filtered), not on mount: cube"),
     ({"units": "triaxial", "axes": "free", "model": "11"},
      "prob.yaml: model: model 11 assumes u.r = 0 for every sensor; the three axes of a triad cannot all be "
      "perpendicular to a non-zero r (use model 6 or 12 with triaxial units)"),
@@ -67,8 +67,38 @@ CASES = [
      "prob.yaml: axes: model 11 assumes u.r = 0 for every sensor, which on the sphere means tangent axes; got "
      "axes: free (set axes: tangent)"),
     ({"model": "7"}, "prob.yaml: model: expected one of '6', '9', '11', '12', got '7'"),
-    ({"mount": "cube"}, "prob.yaml: mount: expected one of 'sphere', got 'cube'"),
-    ({"size": -1}, "prob.yaml: size: expected a positive finite number (sphere radius a [m]), got -1"),
+    ({"mount": "box"}, "prob.yaml: mount: expected one of 'sphere', 'cube', 'plane', 'cylinder' or 'sites', "
+                       "got 'box'"),
+    ({"size": -1}, "prob.yaml: size: expected a positive finite number (a [m]: sphere radius, cube half-side, "
+                   "board half-length or cylinder radius), got -1"),
+    # issue 4: mounts, symmetry, mounting constraints
+    ({"symmetry": "Q7"}, "prob.yaml: symmetry: unknown symmetry group 'Q7'; expected one of C1, C2, C3, C4, C5, "
+                         "C6, D2, D3, D4, D5, D6, T, O, I, Td, Oh, Ih, Ci, Cs, mirror:xy, mirror:yz, mirror:zx "
+                         "(or Cn, Dn for n >= 1)"),
+    ({"symmetry": "T", "units": "single", "axes": "free", "model": "6", "n": 9},
+     "prob.yaml: n: n = 9 is not a sum of orbit sizes x unit size for single units with free axes under T; "
+     "possible n up to 48: 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30, 32, 34, 36, 38, 40, 42, 44, 46, "
+     "48"),
+    ({"symmetry": "Oh", "n": 10},
+     "prob.yaml: n: n = 10 is not a sum of orbit sizes x unit size for dual units with tangent axes under Oh "
+     "that model 9 keeps exact; possible n up to 48: 12, 24, 36, 48"),
+    ({"min_separation": 0.06},
+     "prob.yaml: min_separation: no layout of 6 units can keep min_separation = 0.06 m: spherical-cap packing "
+     "bound: caps of angular radius 59 deg are disjoint, so at most 4 units fit on the sphere of radius "
+     "0.035 m, not 6"),
+    ({"mount": "sites", "units": "single", "axes": "free", "model": "6", "n": 6,
+      "sites": [{"point": [0.03, 0, 0]}] * 3},
+     "prob.yaml: sites: the site list has 3 sites, it cannot hold 6 single units (n = 6)"),
+    ({"mount": "sites", "units": "single", "axes": "free", "model": "6", "n": 6,
+      "sites": [{"point": [0.03, 0, 0], "axes": [[1, 0]]}] * 6},
+     "prob.yaml: sites[0].axes[0]: expected a vector [x, y, z] (single units), got [1, 0]"),
+    ({"mount": "plane", "units": "triaxial", "axes": "aligned", "model": "6"},
+     "prob.yaml: half_width: a plane board needs half_width: b [m] > 0 (|y| <= b)"),
+    ({"keep_out": [{"direction": [0, 0, 0], "angle_deg": 10}]},
+     "prob.yaml: keep_out[0].direction: expected a non-zero direction, got [0, 0, 0]"),
+    ({"mount": "cube", "units": "single", "axes": "free", "model": "6", "max_per_face": 1},
+     "prob.yaml: max_per_face: max_per_face = 1 leaves room for at most 6 units on the six faces, the problem "
+     "has 12"),
     ({"objective": "gdp"},
      "prob.yaml: objective: expected one of p_gdop, w_gdop, gdop, sensitivity, worst_failure_gdop or "
      "{weighted: {index: weight, ...}}, got 'gdp'"),

@@ -108,13 +108,18 @@ def _write(out: Path, result, data: dict) -> None:
             write_layout(tmp / "layout.yaml", result.best_layout)
             title = (f"{result.problem.name}: best of {len(result.starts)} starts, "
                      f"{result.problem.objective_name} = {result.best.objective:.6f} (model {result.problem.model})")
-            save_figure(layout_figure(result.best_layout, title=title), tmp / "layout.png")
+            mount = {"mount": result.problem.mount, "size": result.problem.size,
+                     "half_width": result.problem.half_width, "height": result.problem.height}
+            save_figure(layout_figure(result.best_layout, title=title, mount=mount), tmp / "layout.png")
         save_figure(starts_figure(result), tmp / "starts.png")
 
 
 def _summary(result, data: dict, out: Path) -> str:
     prob = result.problem
-    lines = [f"problem {prob.name}: N = {prob.n} {prob.units} ({prob.axes} axes) on the sphere a = {prob.size:g} m, "
+    where = {"sphere": "the sphere a", "cube": "the cube of half-side a", "plane": "the board of half-length a",
+             "cylinder": "the cylinder of radius a", "sites": "candidate sites, a"}[prob.mount]
+    sym = f", symmetry {prob.symmetry}" if prob.symmetry else ""
+    lines = [f"problem {prob.name}: N = {prob.n} {prob.units} ({prob.axes} axes) on {where} = {prob.size:g} m{sym}, "
              f"model {prob.model}, objective {prob.objective_name}"]
     lines.append(f"solver {result.solver}: {len(result.starts)}/{result.n_starts} starts in {result.time_s:.2f} s"
                  + (" (PARTIAL)" if result.partial else ""))
@@ -140,6 +145,21 @@ def _summary(result, data: dict, out: Path) -> str:
                          f"on the manifold {ref['grad_norm']:.3g} ({verdict})")
         else:
             lines.append(f"reference {ref['name']}: does not fit the problem ({ref['reason']})")
+    facts = result.facts
+    if "indices_normalised_by_bounding_radius" in facts:
+        nz = facts["indices_normalised_by_bounding_radius"]
+        lines.append(f"bounding radius R = {facts['layout_bounding_radius']:.6g} m (mount "
+                     f"{facts['mount_bounding_radius']:.6g} m); normalised by R: w_gdop {nz['w_gdop']:.6f}, "
+                     f"gdop {nz['gdop']:.6f}")
+    for key, rep in facts.get("mount_constraints", {}).items():
+        if key == "min_separation":
+            lines.append(f"min_separation {rep['required']:g} m: achieved {rep['achieved']:.6g} m"
+                         + (f", VIOLATED by {rep['violation']:.3g} m" if rep["violation"] > 1e-9 else ""))
+        else:
+            for cone in rep:
+                bad = " (VIOLATED)" if cone["violation_deg"] > 1e-7 else ""
+                lines.append(f"keep-out cone {cone['angle_deg']:g} deg around {cone['direction']}: nearest unit at "
+                             f"{cone['achieved_deg']:.4f} deg{bad}")
     for note in result.notes:
         lines.append(f"note: {note}")
     lines.append(f"written: {out}/result.json, layout.yaml, layout.png, starts.png")

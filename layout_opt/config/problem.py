@@ -162,7 +162,7 @@ class ProblemFile(BaseModel):
     units: Literal["single", "dual", "triaxial"]
     axes: Literal["free", "tangent", "aligned"]
     model: Any = "6"
-    objective: Any = "gdop"
+    objective: Any = Field(default="gdop", validate_default=True)
     constraints: list[ConstraintSpec] = Field(default_factory=list)
     certify_tol: Any = 1e-6
     references: list[str] = Field(default_factory=list)

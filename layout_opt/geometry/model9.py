@@ -20,7 +20,6 @@ returns one canonical count vector per orbit.
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass
 
@@ -29,7 +28,7 @@ import numpy as np
 from ..model import Layout
 from .sphere import BOX
 
-__all__ = ["Model9SinglePattern", "model9_single_patterns", "TYPE_NAMES"]
+__all__ = ["Model9SinglePattern", "model9_single_patterns", "TYPE_NAMES", "isotropy_possible", "types_of_counts"]
 
 TYPE_NAMES = ("+x", "-x", "+y", "-y", "+z", "-z", "ring-x", "ring-y", "ring-z")
 _PLANE = {0: (1, 2), 1: (2, 0), 2: (0, 1)}
@@ -45,20 +44,49 @@ def _canonical(c: tuple[int, ...]) -> tuple[int, ...]:
 def model9_single_patterns(n: int) -> list[tuple[int, ...]]:
     """Canonical type-count vectors of n single sensors, one per symmetry orbit, most balanced first.
 
-    Balanced = per-axis totals near n/3 and equal counts on opposite faces (what an isotropic A and D
-    need); the order only decides which patterns are searched first.
+    Patterns compatible with A = D = (N/3) I first (:func:`isotropy_possible`), then balanced ones
+    (per-axis totals near n/3, equal counts on opposite faces); the order only decides which patterns are
+    searched first.
     """
-    triples = [(p, q, d) for p in range(n + 1) for q in range(p + 1) for d in range(n + 1) if p + q + d <= n]
-    out = set()
-    for a, b, c in itertools.combinations_with_replacement(triples, 3):
-        if sum(a) + sum(b) + sum(c) == n:
-            out.add(_canonical((a[0], a[1], b[0], b[1], c[0], c[1], a[2], b[2], c[2])))
+    # canonical forms are the triples per axis (n_face_max, n_face_min, n_ring) sorted in decreasing order,
+    # so generate a >= b >= c directly (each orbit exactly once)
+    by_sum: dict[int, list[tuple[int, int, int]]] = {}
+    for p in range(n + 1):
+        for q in range(p + 1):
+            for d in range(n + 1 - p - q):
+                by_sum.setdefault(p + q + d, []).append((p, q, d))
+    triples = sorted((t for ts in by_sum.values() for t in ts), reverse=True)
+    out = []
+    for a in triples:
+        for b in triples:
+            if b > a:
+                continue
+            rest = n - sum(a) - sum(b)
+            for c in by_sum.get(rest, []) if rest >= 0 else []:
+                if c <= b:
+                    out.append((a[0], a[1], b[0], b[1], c[0], c[1], a[2], b[2], c[2]))
 
     def spread(v):
         tot = [v[0] + v[1] + v[6], v[2] + v[3] + v[7], v[4] + v[5] + v[8]]
         return sum((t - n / 3) ** 2 for t in tot) + sum((v[2 * k] - v[2 * k + 1]) ** 2 for k in range(3))
 
-    return sorted(out, key=lambda v: (spread(v), v))
+    return sorted(out, key=lambda v: (not isotropy_possible(v), spread(v), v))
+
+
+def isotropy_possible(counts: tuple[int, ...]) -> bool:
+    """Whether A = D = (N/3) I is compatible with the pattern's per-axis ranges (a necessary condition
+    for reaching the bound sqrt(18/N)).
+
+    Per sensor: a ring-k sensor adds 1 to A_kk and its moment arm r^ x e_k lies in the plane orthogonal
+    to e_k; a face-k sensor has u and e_k x u in that plane. So with n_f(k) face and n_r(k) ring
+    sensors of axis k: n_r(k) <= A_kk <= n_r(k) + sum_{j != k} n_f(j) and D_kk <= N - n_f(k) - n_r(k).
+    """
+    n = sum(counts)
+    nf = [counts[2 * k] + counts[2 * k + 1] for k in range(3)]
+    nr = counts[6:9]
+    third = n / 3
+    return all(nr[k] <= third <= nr[k] + sum(nf[j] for j in range(3) if j != k) and n - nf[k] - nr[k] >= third
+               for k in range(3))
 
 
 def types_of_counts(counts: tuple[int, ...]) -> tuple[int, ...]:
@@ -184,3 +212,4 @@ class Model9SinglePattern:
             else:
                 raise ValueError(f"sensor at {r * layout.size} with axis {u} is not of a model-9 type")
         return cls(types=tuple(types), size=layout.size)
+

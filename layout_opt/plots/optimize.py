@@ -15,17 +15,18 @@ _STATUS_COLOURS = {"converged": "tab:blue", "max_iterations": "tab:orange", "inf
                    "solver_error": "tab:purple"}
 
 
-def layout_figure(layout, *, title: str = "", arrow: float = 0.45) -> Figure:
-    """3-D view of the layout on the sphere |r| = a; each sensing axis an arrow of ``arrow`` a.
+def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount: dict | None = None) -> Figure:
+    """3-D view of the layout on its mount; each sensing axis an arrow of ``arrow`` a.
 
-    Positions in millimetres; sensors sharing a point (dual/triaxial units) get one dot.
+    ``mount`` is ``{"mount": "sphere" | "cube" | "plane" | "cylinder" | "sites", "size": a [m],
+    "half_width": b, "height": h}`` (default: the sphere |r| = a). Positions in millimetres; sensors
+    sharing a point (dual/triaxial units) get one dot.
     """
     fig = new_figure(6.5, 6.0)
     ax = fig.add_subplot(1, 1, 1, projection="3d")
     a_mm = layout.size * 1e3
-    u, v = np.mgrid[0: 2 * np.pi: 40j, 0: np.pi: 20j]
-    ax.plot_wireframe(a_mm * np.cos(u) * np.sin(v), a_mm * np.sin(u) * np.sin(v), a_mm * np.cos(v),
-                      color="0.8", linewidth=0.4)
+    kind = (mount or {}).get("mount", "sphere")
+    ext = _draw_mount(ax, kind, mount or {}, a_mm)
     pos = layout.positions * 1e3
     ax.scatter(pos[:, 0], pos[:, 1], pos[:, 2], color="k", s=25, depthshade=False, label="mounting point")
     d = layout.axes * a_mm * arrow
@@ -33,7 +34,7 @@ def layout_figure(layout, *, title: str = "", arrow: float = 0.45) -> Figure:
               arrow_length_ratio=0.25, linewidth=1.5, label="sensing axis")
     for name, p, q in zip(layout.names, pos, d, strict=True):
         ax.text(*(p + 1.1 * q), name, fontsize=7, color="tab:red")
-    lim = a_mm * 1.35
+    lim = max(ext, float(np.max(np.abs(pos))) if pos.size else 0.0) * 1.35
     ax.set_xlim(-lim, lim)
     ax.set_ylim(-lim, lim)
     ax.set_zlim(-lim, lim)
@@ -41,9 +42,40 @@ def layout_figure(layout, *, title: str = "", arrow: float = 0.45) -> Figure:
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
     ax.set_zlabel("z [mm]")
-    ax.set_title(title or f"{layout.name}: N = {layout.n} on the sphere a = {a_mm:g} mm", fontsize=10)
+    ax.set_title(title or f"{layout.name}: N = {layout.n} on the {kind} (a = {a_mm:g} mm)", fontsize=10)
     ax.legend(loc="upper left", fontsize=8)
     return fig
+
+
+def _draw_mount(ax, kind: str, mount: dict, a_mm: float) -> float:
+    """Wireframe of the mount (grey); returns its half-extent [mm]."""
+    grey = {"color": "0.55", "linewidth": 0.8}
+    if kind == "cube":
+        for s1 in (-1, 1):
+            for s2 in (-1, 1):
+                t = np.array([-1, 1])
+                for k in range(3):
+                    pts = np.zeros((2, 3))
+                    i, j = [x for x in range(3) if x != k]
+                    pts[:, k], pts[:, i], pts[:, j] = t, s1, s2
+                    ax.plot(*(a_mm * pts.T), **grey)
+        return a_mm
+    if kind == "plane":
+        b_mm = (mount.get("half_width") or a_mm * 1e-3) * 1e3
+        xs = np.array([-a_mm, a_mm, a_mm, -a_mm, -a_mm])
+        ys = np.array([-b_mm, -b_mm, b_mm, b_mm, -b_mm])
+        ax.plot(xs, ys, np.zeros(5), **grey)
+        return max(a_mm, b_mm)
+    if kind == "cylinder":
+        h_mm = mount.get("height", 0.0) * 1e3
+        u, z = np.mgrid[0: 2 * np.pi: 40j, -0.5: 0.5: 5j]
+        ax.plot_wireframe(a_mm * np.cos(u), a_mm * np.sin(u), h_mm * z, **grey)
+        return max(a_mm, h_mm / 2)
+    if kind == "sites":
+        return a_mm
+    u, v = np.mgrid[0: 2 * np.pi: 40j, 0: np.pi: 20j]
+    ax.plot_wireframe(a_mm * np.cos(u) * np.sin(v), a_mm * np.sin(u) * np.sin(v), a_mm * np.cos(v), **grey)
+    return a_mm
 
 
 def starts_figure(result) -> Figure:

@@ -1,0 +1,66 @@
+"""``layout-opt sweep SWEEP.yaml``: optimise a family of problems, write table.csv, table.md, gdop_vs_n.png."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import asdict
+from pathlib import Path
+
+from ..errors import InputError
+from ..io import atomic_directory, atomic_write_text, dump_json, dump_yaml
+
+HELP = "run a sweep of problems (e.g. N = 9..18 per mount/units) and tabulate best indices, bounds, certificates"
+
+
+def configure(p: argparse.ArgumentParser) -> None:
+    p.add_argument("sweep", help="sweep YAML file")
+    p.add_argument("--out", metavar="DIR", help="output directory (default results/sweep/<name>/)")
+    p.add_argument("--workers", type=int, default=1, metavar="W", help="worker processes (default 1)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..sweep import load_sweep, run_sweep
+
+    if args.workers < 1:
+        raise InputError(f"--workers: expected an integer >= 1, got {args.workers}")
+    spec = load_sweep(args.sweep)
+    show = not args.quiet and sys.stderr.isatty()
+
+    def progress(done, total, row):
+        if show:
+            mark = "certified" if row.certified else f"gap {row.gap:.3g}" if row.gap is not None else "no bound"
+            sys.stderr.write(f"[{done}/{total}] {row.name}: gdop {row.gdop:.6f} ({mark}), {row.time_s:.1f} s\n")
+            sys.stderr.flush()
+
+    result = run_sweep(spec, workers=args.workers, progress=progress)
+    out = Path(args.out) if args.out else Path("results") / "sweep" / spec.name
+    write_sweep(out, result)
+    n_cert = sum(r.certified for r in result.rows)
+    print(f"sweep {result.name}: {len(result.rows)} problems in {result.time_s:.1f} s ({result.executor}); "
+          f"{n_cert} certified global optima; written: {out}/table.csv, table.md, gdop_vs_n.png, sweep.json")
+    return 0
+
+
+def write_sweep(out: Path, result) -> None:
+    from ..plots import save_figure
+    from ..plots.sweep import gdop_vs_n_figure
+    from ..sweep import table_csv, table_md
+
+    with atomic_directory(out) as tmp:
+        tmp = Path(tmp)
+        atomic_write_text(tmp / "table.csv", table_csv(result))
+        atomic_write_text(tmp / "table.md", table_md(result))
+        rows = []
+        for r in result.rows:
+            d = asdict(r)
+            lay = d.pop("layout")
+            rows.append(d)
+            if lay is not None:
+                (tmp / "layouts").mkdir(exist_ok=True)
+                atomic_write_text(tmp / "layouts" / f"{r.name}.yaml", dump_yaml(lay))
+        data = {"name": result.name, "description": result.description, "workers": result.workers,
+                "executor": result.executor, "time_s": result.time_s, "rows": rows}
+        atomic_write_text(tmp / "sweep.json", dump_json(data))
+        save_figure(gdop_vs_n_figure(result), tmp / "gdop_vs_n.png")
