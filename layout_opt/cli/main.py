@@ -28,6 +28,7 @@ COMMANDS: dict[str, str] = {
     "compare": "layout_opt.cli.compare",
     "sensitivity": "layout_opt.cli.sensitivity",
     "redundancy": "layout_opt.cli.redundancy",
+    "isolability": "layout_opt.cli.isolability",
     "sweep": "layout_opt.cli.sweep",
     "pareto": "layout_opt.cli.pareto",
     "verify": "layout_opt.cli.verify",

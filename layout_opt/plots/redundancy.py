@@ -121,3 +121,40 @@ def fdi_figure(data: dict) -> Figure:
                  f"fault in each sensor (x axis)", fontsize=10)
     fig.tight_layout()
     return fig
+
+
+def isolability_price_figure(rows, *, model: str = "6"):
+    """Best GDOP vs N for each minimum parity angle (None: unconstrained), with the bound sqrt(18/N);
+    crosses at the top mark (N, angle) where no start satisfied the constraint."""
+    import math as _m
+
+    import numpy as _np
+
+    from . import new_figure
+
+    fig = new_figure(7.5, 4.8)
+    ax = fig.add_subplot(1, 1, 1)
+    ns = sorted({r.n for r in rows})
+    angles = []
+    for r in rows:
+        if r.angle_deg not in angles:
+            angles.append(r.angle_deg)
+    nn = _np.linspace(min(ns), max(ns), 200)
+    ax.plot(nn, _np.sqrt(18 / nn), color="0.6", lw=1, ls="--", label="bound sqrt(18/N)")
+    top = max(r.gdop for r in rows if _m.isfinite(r.gdop)) * 1.05
+    for k, ang in enumerate(angles):
+        sel = [r for r in rows if r.angle_deg == ang]
+        ok = [r for r in sel if _m.isfinite(r.gdop)]
+        bad = [r for r in sel if not _m.isfinite(r.gdop)]
+        label = "no constraint" if ang is None else f"min parity angle {ang:g} deg"
+        off = 0.06 * (k - (len(angles) - 1) / 2)
+        ax.plot([r.n + off for r in ok], [r.gdop for r in ok], marker="o", ms=4, lw=1, label=label)
+        if bad:
+            ax.scatter([r.n + off for r in bad], [top] * len(bad), marker="x", color=ax.lines[-1].get_color())
+    ax.set_xlabel("N (single-axis accelerometers)")
+    ax.set_ylabel(f"best GDOP (model {model}, w' normalised by a)")
+    ax.set_title("Price of isolability on the sphere (x at the top: infeasible or not found)")
+    ax.set_xticks(ns)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
