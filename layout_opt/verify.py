@@ -44,10 +44,11 @@ Zero modes and their explanation (K = the eigenvectors with |eig| <= zero_tol):
   higher-order probe f(phi(theta +- t B z)) - f (t = ``probe_step``) is reported; a decrease marks a
   saddle of higher order.
 
-Classification: ``not_on_mount`` (the layout does not fit the piece), ``infeasible``, ``not_stationary``,
-``saddle`` (an eigenvalue < -zero_tol, or a decreasing probe), ``degenerate_minimum`` (positive
-semidefinite with unexplained zero modes, or information modes at a point below which the bound is
-not reached), ``strict_local_minimum`` (positive definite up to the explained modes). Global: value - bound <= certify_tol with the closed-form bound of the problem
+Classification: ``not_on_mount`` (the layout does not fit the piece), ``infeasible``,
+``not_stationary``, ``saddle`` (an eigenvalue < -zero_tol, or a decreasing probe),
+``degenerate_minimum`` (positive semidefinite with unexplained zero modes, or information modes at a
+point below which the bound is not reached), ``strict_local_minimum`` (positive definite up to the
+explained modes). Global: value - bound <= certify_tol with the closed-form bound of the problem
 (:meth:`DesignProblem.bound`) makes a stationary feasible point a certified global minimum.
 """
 

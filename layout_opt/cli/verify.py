@@ -154,8 +154,8 @@ _README = """# Stationarity and optimality of the paper's and the reference layo
 
 Produced by `layout-opt verify --table results/verify` (spec: `problems/verify/table.yaml`; the code is
 `layout_opt/verify.py`, the command `layout_opt/cli/verify.py`); `tests/test_verify.py` regenerates it and
-compares. `table.json` holds every field of `layout-opt verify --json` per row (floats to 9 significant digits, |x| < 1e-13
-written as 0).
+compares. `table.json` holds every field of `layout-opt verify --json` per row (floats to 9 significant
+digits, |x| < 1e-13 written as 0).
 
 Layout status as in the layout files: `documented` = the paper's own geometry (Table I); `reconstruction` /
 `guess` = geometries built to reproduce a row of the paper's Table II, NOT the cited authors' documented

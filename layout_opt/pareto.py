@@ -1,0 +1,546 @@
+"""Pareto fronts of two design objectives: epsilon-constraint tracing, weighted-sum seeding, filtering.
+
+Pure computation (no files); :mod:`layout_opt.cli.pareto` writes the results and figures.
+
+Terms. Every objective is a named *term* T(theta) >= 0 whose square root is the reported value
+(the convention of :mod:`layout_opt.symbolic`: squared indices are smooth traces):
+
+* ``p_gdop``, ``w_gdop``, ``gdop``: the problem model's effective indices (symbolic.index_traces);
+* ``sensitivity``: sqrt(w_l E|e_f|^2 + w_a a^2 E|e_alpha|^2) [m/s^2], first-order installation error
+  (symbolic.extra_term_traces, the problem's ``sensitivity:`` section);
+* ``worst_failure_gdop``: the smooth (log-sum-exp) worst effective GDOP after one sensor failure
+  (optimised; the reported value is the exact max, redundancy.single_failure_gdop);
+* ``rate_gdop`` (model 12 only, defined here): sqrt(tr [(H^T H)^-1]_qq) over the six angular-rate
+  product unknowns (scaled by a like the alpha columns: the unknown is a m(w)), i.e. the noise
+  amplification of the rate-product estimates; its partner ``gdop`` is model 12's (f, alpha) GDOP.
+  It is the trade-off between sensing along the lever arm (u.r != 0 feeds the squared-rate columns)
+  and across it (r x u feeds alpha).
+
+Epsilon constraint. With objectives (f1, f2): the anchors minimise f1 and f2 alone (multi-start), each
+then polished lexicographically (minimise the other subject to the first within ``lex_tol`` relative of
+its optimum, widened to 1e-4 and 1e-2 if that thin set is not reached: the GDOP optimum of the paper's
+mount is a continuum with different sensitivities, and only its best member is non-dominated). Between
+them, ``points - 2`` bounds eps_k evenly spaced (or log-spaced) in f2 from the f1-anchor's f2 down to
+the f2-anchor's; each point minimises f1 subject to f2 <= eps_k (T2 <= eps_k^2), started from its
+neighbour's solution (warm start) and from ``starts`` random points on the manifold (multi-start, the
+front is non-convex), keeping the best feasible end point. A weighted-sum pass (``weighted`` > 0 weights
+on the normalised squared terms) adds points and warm starts. Finally only the non-dominated points are
+kept (:func:`non_dominated`).
+
+The bound of each epsilon constraint is a parameter of one compiled IPOPT solver per front
+(CasADi ``ubg``), so a front compiles once; this module therefore calls ``casadi.nlpsol`` itself
+rather than the optimiser's adapter, whose constraint bound is fixed at 0.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .model import Layout, evaluate_model, observation_matrix
+from .problem import DesignProblem
+from .symbolic import INDEX_NAMES, extra_term_traces, index_traces, nuisance_sx
+
+__all__ = ["TERMS", "FrontSpec", "ParetoPoint", "ParetoResult", "non_dominated", "trace_front", "sweep_front",
+           "term_values", "term_expressions", "angular_error"]
+
+TERMS: dict[str, str] = {
+    "p_gdop": "p''GDOP (effective)",
+    "w_gdop": "w'GDOP (effective)",
+    "gdop": "GDOP (effective)",
+    "sensitivity": "installation-error RMS [m/s^2] (first order)",
+    "worst_failure_gdop": "worst GDOP after one failure",
+    "rate_gdop": "rate-product GDOP (model 12)",
+}
+SWEEPS: dict[str, str] = {"n": "number of accelerometers N", "size": "sphere radius a [m]"}
+SWEEP_ONLY: dict[str, str] = {"angular_error": "angular-acceleration error RMS [rad/s^2] (size sweep only)"}
+
+_IPOPT_STATUS = {
+    "Solve_Succeeded": "converged",
+    "Solved_To_Acceptable_Level": "converged",
+    "Maximum_Iterations_Exceeded": "max_iterations",
+    "Maximum_CpuTime_Exceeded": "max_iterations",
+    "Infeasible_Problem_Detected": "infeasible",
+}
+FEAS_TOL = 1e-7  # relative violation of an epsilon bound (T2 / eps^2 - 1) counted as feasible
+
+
+@dataclass(frozen=True)
+class FrontSpec:
+    """What to trace (the ``pareto:`` section of a problem YAML).
+
+    Parameters
+    ----------
+    objectives : (str, str)
+        Terms (``TERMS``) to minimise, or one term and a sweep variable (``n`` or ``size``) whose
+        ``values`` are swept (each point then minimises the term at that value).
+    points : int
+        Points of the epsilon sweep including the two anchors.
+    starts : int
+        Random starts per point (besides the warm start).
+    weighted : int
+        Weighted-sum seeding points (0: none).
+    seed : int
+    values : tuple of float
+        Sweep values for ``n`` / ``size``.
+    noise_sigma : float
+        Accelerometer noise sigma [m/s^2] of the ``size`` sweep's angular error (see :func:`sweep_front`).
+    lex_tol : float
+        Relative slack of the lexicographic anchor polish.
+    spacing : {"linear", "log"}
+        Spacing of the epsilon bounds in f2 (log for fronts spanning decades).
+    refine : int
+        Extra epsilon points, each bisecting (in f2) the neighbouring pair of front points with the
+        largest relative jump in f1 (where a steep front is under-resolved).
+    """
+
+    objectives: tuple[str, str]
+    points: int = 15
+    starts: int = 2
+    weighted: int = 0
+    seed: int = 0
+    values: tuple[float, ...] = ()
+    noise_sigma: float = 0.0
+    lex_tol: float = 1e-6
+    spacing: str = "linear"
+    refine: int = 0
+
+    def __post_init__(self) -> None:
+        obj = tuple(str(o) for o in self.objectives)
+        object.__setattr__(self, "objectives", obj)
+        if len(obj) != 2 or obj[0] == obj[1]:
+            raise ValueError(f"expected two different objectives, got {list(obj)}")
+        sweeps = [o for o in obj if o in SWEEPS]
+        for o in obj:
+            if o in SWEEP_ONLY and "size" not in obj:
+                raise ValueError(f"{o} is the objective of a size sweep: use objectives [{o}, size]")
+            if o not in TERMS and o not in SWEEPS and o not in SWEEP_ONLY:
+                raise ValueError(f"unknown objective {o!r}; expected terms {', '.join(TERMS)} or a sweep over "
+                                 f"{', '.join(SWEEPS)}")
+        if len(sweeps) > 1:
+            raise ValueError("at most one sweep variable (n or size)")
+        if sweeps and not self.values:
+            raise ValueError(f"a sweep over {sweeps[0]} needs values")
+        if "size" in obj and "angular_error" not in obj:
+            raise ValueError("a size sweep traces angular_error: use objectives [angular_error, size]")
+        if self.spacing not in ("linear", "log"):
+            raise ValueError(f"spacing must be linear or log, got {self.spacing!r}")
+        if not sweeps and self.points < 2:
+            raise ValueError(f"points must be >= 2, got {self.points}")
+        if self.starts < 0 or self.weighted < 0:
+            raise ValueError("starts and weighted must be >= 0")
+        object.__setattr__(self, "values", tuple(float(v) for v in self.values))
+
+    @property
+    def sweep(self) -> str | None:
+        return next((o for o in self.objectives if o in SWEEPS), None)
+
+
+@dataclass(frozen=True)
+class ParetoPoint:
+    """One solved point: objective values (reported units), every index, how it was found."""
+
+    values: dict[str, float]
+    indices: dict[str, float]
+    method: str  # anchor / anchor-polish / epsilon / weighted / sweep
+    bound: float | None  # the epsilon bound (reported units) or the sweep value
+    status: str
+    message: str
+    layout: Layout
+    theta: tuple[float, ...] = ()
+    time_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class ParetoResult:
+    """A front: non-dominated ``points`` sorted by the first objective, and everything computed."""
+
+    problem: DesignProblem
+    spec: FrontSpec
+    points: tuple[ParetoPoint, ...]
+    computed: tuple[ParetoPoint, ...]
+    time_s: float
+    notes: tuple[str, ...] = field(default=())
+
+
+def non_dominated(values: np.ndarray, *, rtol: float = 1e-9) -> np.ndarray:
+    """Indices of the non-dominated rows of ``values`` (k, m) under minimisation, sorted by column 0.
+
+    Row i is dominated if some row j is <= in every column and < in one (with relative slack
+    ``rtol``); of rows equal within rtol only the first is kept. Non-finite rows are dropped.
+    """
+    v = np.asarray(values, dtype=float)
+    if v.ndim != 2:
+        raise ValueError(f"values must be (k, m), got shape {v.shape}")
+    ok = np.all(np.isfinite(v), axis=1)
+    idx = [i for i in range(v.shape[0]) if ok[i]]
+    keep = []
+    for i in idx:
+        slack = rtol * np.maximum(1.0, np.abs(v[i]))
+        dominated = False
+        for j in idx:
+            if j == i:
+                continue
+            le = np.all(v[j] <= v[i] + slack)
+            lt = np.any(v[j] < v[i] - slack)
+            if le and (lt or j < i):
+                dominated = True
+                break
+        if not dominated:
+            keep.append(i)
+    return np.array(sorted(keep, key=lambda i: tuple(v[i])), dtype=int)
+
+
+# -- terms ------------------------------------------------------------------------------------------
+def _rate_trace(x, u):
+    """tr [(H^T H)^-1]_qq of model 12 (scaled columns): the Schur complement of J^T J in H^T H."""
+    import casadi as ca
+
+    j = ca.horzcat(u, ca.horzcat(x[:, 1] * u[:, 2] - x[:, 2] * u[:, 1], x[:, 2] * u[:, 0] - x[:, 0] * u[:, 2],
+                                 x[:, 0] * u[:, 1] - x[:, 1] * u[:, 0]))
+    q = nuisance_sx(x, u, "12")
+    qj = q.T @ j
+    s = q.T @ q - qj @ ca.solve(j.T @ j, qj.T)
+    return ca.trace(ca.inv(s))
+
+
+def term_expressions(problem: DesignProblem, x, u, names, setup=None) -> dict[str, Any]:
+    """SX expressions T (squared terms) of ``names`` at X = r / a, U (N x 3 SX)."""
+    out: dict[str, Any] = {}
+    model = problem.compiled_model
+    tr = index_traces(x, u, model)
+    for k in names:
+        if k in INDEX_NAMES:
+            out[k] = tr[k]
+        elif k == "rate_gdop":
+            out[k] = _rate_trace(x, u)
+    extra = [k for k in names if k in ("sensitivity", "worst_failure_gdop")]
+    if extra:
+        if "sensitivity" in extra and setup is None:
+            raise ValueError("the sensitivity term needs a sensitivity setup (the problem's sensitivity: section)")
+        out.update(extra_term_traces(x, u, model, problem.size, extra, {"sensitivity_setup": setup}))
+    return out
+
+
+def term_values(problem: DesignProblem, layout: Layout, setup=None) -> dict[str, float]:
+    """Every applicable term at ``layout`` by numpy (independent of the CasADi expressions).
+
+    Always the three effective indices of the problem's model; ``sensitivity`` when ``setup`` is
+    given (first order, sqrt of the weighted mean squared error); ``worst_failure_gdop`` (exact
+    max) when N exceeds the model's unknowns; ``rate_gdop`` for model 12.
+    """
+    rep = evaluate_model(layout, problem.model)
+    out = {"p_gdop": rep.indices.p_gdop, "w_gdop": rep.indices.w_gdop, "gdop": rep.indices.gdop}
+    if setup is not None:
+        from .sensitivity import first_order
+
+        fo = first_order(layout, setup.model, setup.errors, setup.states)
+        wl, wa = setup.weights
+        out["sensitivity"] = math.sqrt(wl * fo.mse_linear + wa * layout.size**2 * fo.mse_angular)
+    from .model import MODELS
+
+    if layout.n > MODELS[problem.model].n_unknowns:
+        from .redundancy import single_failure_gdop
+
+        out["worst_failure_gdop"] = float(np.max(single_failure_gdop(layout, problem.model)))
+    if problem.model == "12":
+        h = observation_matrix(layout, "12")
+        m = h.T @ h
+        try:
+            c = np.linalg.inv(m)
+            out["rate_gdop"] = float(math.sqrt(np.trace(c[6:, 6:]))) if np.linalg.cond(m) < 1e12 else math.inf
+        except np.linalg.LinAlgError:
+            out["rate_gdop"] = math.inf
+    return out
+
+
+# -- one compiled scalarised problem per front --------------------------------------------------------
+class _Scalarised:
+    """min sum_k w_k T_k(theta) s.t. T_c(theta) <= ubg_c (bounds passed at solve time) and the
+    problem's own constraints (T - max^2 <= 0), as one IPOPT solver with weights as parameters."""
+
+    def __init__(self, problem: DesignProblem, names: tuple[str, ...], cons: tuple[str, ...], setup,
+                 options: dict):
+        import casadi as ca
+
+        self.problem = problem
+        self.param = problem.sphere_param()
+        self.names = names
+        self.cons = cons
+        theta = ca.SX.sym("theta", self.param.n_params)
+        w = ca.SX.sym("w", len(names))
+        x, u = self.param.symbolic(theta)
+        used = set(names) | set(cons) | {k for k, _ in problem.constraints}
+        tr = term_expressions(problem, x, u, sorted(used), setup)
+        f = sum((w[i] * tr[k] for i, k in enumerate(names)), ca.SX(0))
+        g = [tr[k] for k in cons] + [tr[k] - m**2 for k, m in problem.constraints]
+        self.n_g = len(g)
+        self.n_own = len(problem.constraints)
+        nlp = {"x": theta, "p": w, "f": f, "g": ca.vertcat(*g) if g else ca.SX(0, 1)}
+        opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+                "ipopt.max_iter": int(options.get("max_iter", 500)), "ipopt.tol": float(options.get("tol", 1e-10)),
+                # IPOPT relaxes bounds by 1e-8 relative by default: an epsilon bound must hold as given
+                "ipopt.bound_relax_factor": 0.0, "ipopt.constr_viol_tol": 1e-12}
+        self.solver = ca.nlpsol("pareto", "ipopt", nlp, opts)
+        self.terms = ca.Function("terms", [theta], [ca.vertcat(*[tr[k] for k in sorted(used)])])
+        self.term_names = tuple(sorted(used))
+
+    def term_at(self, theta) -> dict[str, float]:
+        v = np.asarray(self.terms(theta), dtype=float).ravel()
+        return dict(zip(self.term_names, v, strict=True))
+
+    def solve(self, x0, weights, ubg) -> tuple[np.ndarray, str, str]:
+        lb, ub = self.param.bounds()
+        kw: dict[str, Any] = {"x0": x0, "p": np.asarray(weights, float), "lbx": lb, "ubx": ub}
+        if self.n_g:
+            kw["lbg"] = -np.inf
+            kw["ubg"] = np.concatenate([np.asarray(ubg, float), np.zeros(self.n_own)])
+        try:
+            sol = self.solver(**kw)
+        except RuntimeError as exc:
+            return np.asarray(x0, float), "solver_error", f"IPOPT: {exc}".splitlines()[0]
+        msg = str(self.solver.stats().get("return_status", "unknown"))
+        x = np.clip(np.asarray(sol["x"], dtype=float).ravel(), lb, ub)
+        return self.param.normalise(x), _IPOPT_STATUS.get(msg, "solver_error"), f"IPOPT: {msg}"
+
+    def feasible(self, theta, ubg) -> bool:
+        t = self.term_at(theta)
+        for k, b in zip(self.cons, ubg, strict=True):
+            if not t[k] <= b * (1 + FEAS_TOL):
+                return False
+        return all(t[k] <= m**2 * (1 + FEAS_TOL) for k, m in self.problem.constraints)
+
+
+def _best_of(sc: _Scalarised, starts: list[np.ndarray], weights, ubg) -> tuple[np.ndarray | None, str, str]:
+    best, best_f, best_st = None, math.inf, ("solver_error", "no start")
+    for x0 in starts:
+        if not all(math.isfinite(v) for v in sc.term_at(x0).values()):
+            continue  # e.g. a reference layout where this model is not identifiable
+        th, status, msg = sc.solve(x0, weights, ubg)
+        t = sc.term_at(th)
+        f = sum(w * t[k] for w, k in zip(weights, sc.names, strict=True))
+        if not (math.isfinite(f) and sc.feasible(th, ubg)):
+            continue
+        if f < best_f - 1e-14 * max(1.0, abs(f)):
+            best, best_f, best_st = th, f, (status, msg)
+    return best, best_st[0], best_st[1]
+
+
+def _point(problem, sc, theta, setup, method, bound, status, msg, t0, objectives) -> ParetoPoint:
+    lay = sc.param.layout(theta, name=f"{problem.name}-{method}", meta={
+        "status": "optimised", "source": f"layout-opt pareto, problem {problem.name} ({method})"})
+    vals = term_values(problem, lay, setup)
+    return ParetoPoint(values={k: vals[k] for k in objectives}, indices=vals, method=method, bound=bound,
+                       status=status, message=msg, layout=lay, theta=tuple(float(v) for v in theta),
+                       time_s=time.perf_counter() - t0)
+
+
+def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options: dict | None = None,
+                extra_starts: tuple[Layout, ...] = ()) -> ParetoResult:
+    """Epsilon-constraint front of two terms (module docstring). ``setup``: the sensitivity setup.
+
+    ``extra_starts``: layouts (e.g. the reference layouts) on the problem's mount, used as additional
+    starts of both anchors and of every epsilon point; those that do not fit the mount are skipped.
+    """
+    if spec.sweep:
+        return sweep_front(problem, spec, setup=setup, options=options)
+    if problem.model == "9":
+        raise ValueError("pareto fronts need one smooth piece; model 9's face patterns are not supported "
+                         "(use model 6, 11 or 12)")
+    t_start = time.perf_counter()
+    f1, f2 = spec.objectives
+    opts = dict(options or {})
+    sc_a = _Scalarised(problem, (f1, f2), (f1, f2), setup, opts)  # weights and both bounds free
+    rng = np.random.default_rng(spec.seed)
+    big = 1e30
+
+    fixed = []
+    for lay in extra_starts:
+        try:
+            fixed.append(sc_a.param.from_layout(lay))
+        except ValueError:
+            continue
+
+    def randoms(k):
+        return [sc_a.param.random(rng) for _ in range(k)] + fixed
+
+    computed: list[ParetoPoint] = []
+    # anchors: minimise f1 (then f2 within lex_tol of f1's optimum), and the other way round
+    anchors = {}
+    for main_i, a in enumerate((f1, f2)):
+        t0 = time.perf_counter()
+        w = (1.0, 0.0) if main_i == 0 else (0.0, 1.0)
+        th, st, msg = _best_of(sc_a, randoms(max(1, spec.starts + 1)), w, (big, big))
+        if th is None:
+            raise RuntimeError(f"no feasible start minimising {a}")
+        computed.append(_point(problem, sc_a, th, setup, f"anchor {a}", None, st, msg, t0, spec.objectives))
+        ta = sc_a.term_at(th)[a]
+        t0 = time.perf_counter()
+        w2 = (0.0, 1.0) if main_i == 0 else (1.0, 0.0)
+        th2 = None
+        for slack in (spec.lex_tol, 1e-4, 1e-2):  # widen if the thin lexicographic set is not reached
+            ub = (ta * (1 + slack), big) if main_i == 0 else (big, ta * (1 + slack))
+            th2, st2, msg2 = _best_of(sc_a, [th], w2, ub)
+            if th2 is not None:
+                break
+        if th2 is not None:
+            th = th2
+            computed.append(_point(problem, sc_a, th, setup, f"anchor {a} (lexicographic)", None, st2, msg2, t0,
+                                   spec.objectives))
+        anchors[a] = th
+    hi = math.sqrt(sc_a.term_at(anchors[f1])[f2])
+    lo = math.sqrt(sc_a.term_at(anchors[f2])[f2])
+    seeds: list[np.ndarray] = []
+    if spec.weighted:
+        n1 = sc_a.term_at(anchors[f1])[f1]
+        n2 = sc_a.term_at(anchors[f2])[f2]
+        for lam in np.linspace(0, 1, spec.weighted + 2)[1:-1]:
+            t0 = time.perf_counter()
+            w = ((1 - lam) / n1, lam / n2)
+            th, st, msg = _best_of(sc_a, [anchors[f1], anchors[f2]] + randoms(spec.starts), w, (big, big))
+            if th is not None:
+                seeds.append(th)
+                computed.append(_point(problem, sc_a, th, setup, f"weighted {lam:.3g}", None, st, msg, t0,
+                                       spec.objectives))
+    prev = anchors[f1]
+    collapsed = hi - lo <= 1e-9 * max(1.0, hi)
+    if spec.spacing == "log":
+        grid = np.geomspace(hi, lo, spec.points) if lo > 0 else np.linspace(hi, lo, spec.points)
+    else:
+        grid = np.linspace(hi, lo, spec.points)
+    for eps in ([] if collapsed else grid[1:-1]):
+        t0 = time.perf_counter()
+        warm = [prev] + [s for s in seeds if math.sqrt(sc_a.term_at(s)[f2]) <= eps]
+        th, st, msg = _best_of(sc_a, warm + randoms(spec.starts), (1.0, 0.0), (big, eps**2))
+        if th is None:
+            continue
+        prev = th
+        computed.append(_point(problem, sc_a, th, setup, "epsilon", float(eps), st, msg, t0, spec.objectives))
+    for _ in range(0 if collapsed else spec.refine):
+        vals = np.array([[p.values[f1], p.values[f2]] for p in computed])
+        front = [computed[i] for i in non_dominated(vals)]
+        if len(front) < 2:
+            break
+        jumps = [abs(q.values[f1] - p.values[f1]) / max(abs(p.values[f1]), 1e-300)
+                 for p, q in zip(front[:-1], front[1:], strict=True)]
+        k = int(np.argmax(jumps))
+        a, b = front[k], front[k + 1]
+        s1, s2 = a.values[f2], b.values[f2]
+        eps = math.sqrt(s1 * s2) if spec.spacing == "log" and s1 > 0 and s2 > 0 else 0.5 * (s1 + s2)
+        t0 = time.perf_counter()
+        warm = [np.asarray(a.theta), np.asarray(b.theta)]
+        th, st, msg = _best_of(sc_a, warm + randoms(spec.starts), (1.0, 0.0), (big, eps**2))
+        if th is None:
+            break
+        computed.append(_point(problem, sc_a, th, setup, "epsilon (refine)", float(eps), st, msg, t0,
+                               spec.objectives))
+    vals = np.array([[p.values[f1], p.values[f2]] for p in computed])
+    keep = non_dominated(vals)
+    notes = [f"{len(computed)} points computed, {len(keep)} non-dominated (rtol 1e-9)"]
+    if collapsed:
+        notes.append(f"no trade-off found: minimising {f2} alone ends where minimising {f1} does ({f2} = {hi:.9g} "
+                     "at both anchors, as optimised), so the front is a single point and no epsilon sweep was run")
+    return ParetoResult(problem=problem, spec=spec, points=tuple(computed[i] for i in keep),
+                        computed=tuple(computed), time_s=time.perf_counter() - t_start, notes=tuple(notes))
+
+
+def sweep_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options: dict | None = None
+                ) -> ParetoResult:
+    """A front against a design variable: for each value of ``n`` or ``size``, minimise the term.
+
+    ``n``: the problem with N = value (multi-start), minimising the term (GDOP vs cost).
+    ``size``: the problem on the sphere a = value minimising the physical angular-acceleration error
+    E|e_alpha|^2 = sigma^2 w_gdop^2 / a^2 + (installation part of the sensitivity term) / a^2
+    [(rad/s^2)^2], i.e. accelerometer noise ``noise_sigma`` amplified by w'GDOP / a plus the first-order
+    installation error with the section's *fixed* position and axis errors (weights linear 0,
+    angular 1); the reported term is its square root ``angular_error`` [rad/s^2].
+    """
+    t_start = time.perf_counter()
+    var = spec.sweep
+    term = next(o for o in spec.objectives if o != var)
+    opts = dict(options or {})
+    rng = np.random.default_rng(spec.seed)
+    computed = []
+    prev = None
+    for val in spec.values:
+        t0 = time.perf_counter()
+        if var == "n":
+            prob = dataclasses.replace(problem, n=int(val))
+        else:
+            prob = dataclasses.replace(problem, size=float(val))
+        sc = _Scalarised(prob, (term,), (), setup, opts) if var == "n" else None
+        if var == "size":
+            sc = _SizeObjective(prob, setup, spec.noise_sigma, opts)
+        starts = [sc.param.random(rng) for _ in range(max(1, spec.starts))]
+        if prev is not None and var == "size":
+            starts.insert(0, prev)  # same parameterisation shape: warm start from the neighbour
+        th, st, msg = _best_of(sc, starts, (1.0,), ())
+        if th is None:
+            continue
+        prev = th
+        pt = _point(prob, sc, th, setup, "sweep", float(val), st, msg, t0, (term,) if var == "n" else ())
+        vals = dict(pt.indices)
+        if var == "size":
+            vals["angular_error"] = angular_error(pt.layout, setup, spec.noise_sigma, model=prob.model)
+            vals["size"] = float(val)
+            values = {"size": float(val), "angular_error": vals["angular_error"]}
+        else:
+            vals["n"] = float(val)
+            values = {"n": float(val), term: vals[term]}
+        computed.append(dataclasses.replace(pt, values=values, indices=vals))
+    cols = list(spec.objectives) if var == "n" else ["size", "angular_error"]
+    arr = np.array([[p.values[c] for c in cols] for p in computed]) if computed else np.zeros((0, 2))
+    keep = non_dominated(arr) if computed else np.zeros(0, int)
+    notes = [f"sweep over {var}: {len(computed)} points, {len(keep)} non-dominated"]
+    return ParetoResult(problem=problem, spec=spec, points=tuple(computed[i] for i in keep),
+                        computed=tuple(computed), time_s=time.perf_counter() - t_start, notes=tuple(notes))
+
+
+def angular_error(layout: Layout, setup, sigma: float, *, model: str = "6") -> float:
+    """sqrt(sigma^2 w'GDOP^2 / a^2 + E|e_alpha|^2_installation) [rad/s^2] by numpy (first order).
+
+    sigma [m/s^2] is the accelerometer noise; w'GDOP the effective index of ``model`` (scaled by a);
+    the installation part is :func:`layout_opt.sensitivity.first_order`'s mse_angular.
+    """
+    from .sensitivity import first_order
+
+    w = evaluate_model(layout, model).indices.w_gdop
+    fo = first_order(layout, setup.model, setup.errors, setup.states)
+    return math.sqrt(sigma**2 * w**2 / layout.size**2 + fo.mse_angular)
+
+
+class _SizeObjective(_Scalarised):
+    """E|e_alpha|^2 [(rad/s^2)^2] = sigma^2 w_gdop^2 / a^2 + mse_angular (sensitivity_function, fixed errors)."""
+
+    def __init__(self, problem: DesignProblem, setup, sigma: float, options: dict):
+        import casadi as ca
+
+        from .sensitivity import sensitivity_function
+
+        if setup is None:
+            raise ValueError("the size sweep needs the problem's sensitivity: section (installation errors)")
+        self.problem = problem
+        self.param = problem.sphere_param()
+        self.names = ("angular_error",)
+        self.cons = ()
+        self.n_g = 0
+        self.n_own = 0
+        theta = ca.SX.sym("theta", self.param.n_params)
+        w = ca.SX.sym("w", 1)
+        x, u = self.param.symbolic(theta)
+        a = problem.size
+        tr = index_traces(x, u, problem.compiled_model)
+        _, ang_a2 = sensitivity_function(problem.n, a, setup.model, setup)(x * a, u)
+        f = (sigma**2 * tr["w_gdop"] + ang_a2) / a**2
+        nlp = {"x": theta, "p": w, "f": w[0] * f, "g": ca.SX(0, 1)}
+        opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+                "ipopt.max_iter": int(options.get("max_iter", 500)), "ipopt.tol": float(options.get("tol", 1e-10))}
+        self.solver = ca.nlpsol("pareto_size", "ipopt", nlp, opts)
+        self.terms = ca.Function("terms", [theta], [f])
+        self.term_names = ("angular_error",)
+        self.value = ca.Function("value", [theta], [f])
