@@ -22,5 +22,5 @@ families:
     set: {mount: cube, units: single, axes: free, model: "6", max_pieces: 3}
     n: [9, 10, 11, 12, 13, 14, 15, 16, 17, 18]
   - label: model9-valid           # single axes where model 9 is exact (face and ring types), model 9
-    set: {units: single, axes: tangent, model: "9", max_pieces: 3}
+    set: {units: single, axes: tangent, model: "9", max_pieces: 6}
     n: [9, 10, 11, 12, 13, 14, 15, 16, 17, 18]
