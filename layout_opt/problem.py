@@ -10,10 +10,19 @@ Structural decisions, made here once:
   dual units the feasible set is a finite union of angle tori at face points: the problem is split
   into one sub-problem per pattern (orbit representative), ordered by the exact pattern floor. For
   triaxial units it forces r = 0 (every axis of a triad would need a zero where r is non-zero), so
-  it is rejected. Single units under model 9 (support patterns of r and u per sensor) are not
-  implemented in this version and are rejected with that reason.
-* Model 11 assumes u . r = 0: on the sphere that is exactly ``axes: tangent``; other axes are
-  rejected (triaxial units cannot satisfy it at all).
+  it is rejected. For single units each sensor is a face or a ring type
+  (:mod:`layout_opt.geometry.model9`): one sub-problem per type-count pattern up to the octahedral
+  group, searched in the stated order up to ``max_pieces`` (their floor is the closed-form bound, so
+  pruning happens only once a start reaches it); the result says how many of how many were searched.
+* Discrete pieces of the other mounts and of symmetry: the cube's face-count patterns up to its 48
+  symmetries, the orbit combinations of a point group that hold N sensors. Candidate sites are not
+  pieces: they are enumerated exactly (:mod:`layout_opt.geometry.sites`).
+* Mounting constraints (min_separation, keep_out) are smooth rows c(theta) <= 0 compiled with the
+  indices (:mod:`layout_opt.geometry.constraints`); settings a packing bound proves impossible, and
+  max_per_face that cannot hold the units, are rejected before optimising.
+* Model 11 assumes u . r = 0: on the sphere that is exactly ``axes: tangent``; other axes and other
+  mounts are rejected (triaxial units cannot satisfy it at all). Model 9 is rejected on the cube,
+  plane and cylinder (its exact enumeration is implemented on the sphere and on filtered sites).
 * Model 12 with tangent axes: the three squared-rate columns sum to -2 u.r = 0, so Q is
   rank-deficient by construction and its Schur complement does not exist; the effective indices,
   which depend only on span(Q), are those of model 11 (span Q12 = span Q11 there), which is what is

@@ -379,8 +379,8 @@ class SymmetricParameterisation:
         raise ValueError("could not draw a non-degenerate symmetric start")  # pragma: no cover
 
     def from_layout(self, layout: Layout, *, tol: float = 1e-5) -> np.ndarray:
-        raise ValueError("reference layouts are not evaluated on symmetric parameterisations; evaluate the "
-                         "problem without symmetry:")
+        raise ValueError("reference layouts are not evaluated on symmetric parameterisations (drop symmetry: "
+                         "to check a layout's stationarity)")
 
     def describe(self) -> str:
         tt = self._types
