@@ -116,3 +116,23 @@ def test_committed_design_card_sweep_is_what_the_command_writes(tmp_path):
         return rows
 
     assert strip(out / "table.csv") == strip(committed / "table.csv")
+
+
+def test_no_five_point_spherical_2_design_numerically():
+    """The README's proven-gap argument for 5 dual units / 5 aligned triads needs: no 5 unit vectors with
+    sum r^ = 0 and sum r^ r^T = (5/3) I (no 5-point spherical 2-design; Mimura 1990). Numerical support:
+    least squares from 40 seeded starts never gets the residual near 0 (while 4 and 6 points reach 0)."""
+    import numpy as np
+    from scipy.optimize import least_squares
+
+    def resid(x, m):
+        p = x.reshape(m, 3)
+        p = p / np.linalg.norm(p, axis=1, keepdims=True)
+        s = p.T @ p - (m / 3) * np.eye(3)
+        return np.concatenate([p.sum(axis=0), s[np.triu_indices(3)]])
+
+    rng = np.random.default_rng(0)
+    best = {m: min(np.linalg.norm(least_squares(resid, rng.normal(size=3 * m), args=(m,)).fun)
+                   for _ in range(40)) for m in (4, 5, 6)}
+    assert best[4] < 1e-8 and best[6] < 1e-8
+    assert best[5] > 0.1
