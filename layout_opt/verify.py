@@ -56,6 +56,7 @@ from __future__ import annotations
 
 import functools
 import math
+import time
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -67,7 +68,8 @@ from .problem import DesignProblem, SubProblem
 from .symbolic import INDEX_NAMES, index_traces, nuisance_sx
 
 __all__ = ["CLASSIFICATIONS", "Check", "Tolerances", "Verification", "verify", "verification_dict",
-           "piece_for_layout", "tangent_basis", "KKT", "kkt_conditions"]
+           "piece_for_layout", "tangent_basis", "KKT", "kkt_conditions", "RelaxationCertificate",
+           "relaxation_certificate", "StartsStudy", "relaxation_starts_study", "relaxation_cases"]
 
 CLASSIFICATIONS = ("strict_local_minimum", "degenerate_minimum", "saddle", "not_stationary", "infeasible",
                    "not_on_mount")
@@ -525,3 +527,183 @@ def verification_dict(v: Verification, *, digits: int | None = None) -> dict[str
         "certified_global": v.certified_global, "notes": list(v.notes),
     })
     return out
+
+
+# ----------------------------------------------------------------------------------------------------
+# The convex relaxation as a certificate and as a source of starts
+# ----------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RelaxationCertificate:
+    """What the A-optimal relaxation (:func:`layout_opt.relax.relax`) certifies on a candidate set.
+
+    ``bound_gdop`` is a lower bound on the effective GDOP of **every selection of ``n_units`` units
+    from these ``m`` candidates** (weights relaxed to [0, 1]); it says nothing about layouts off the
+    candidate set. ``selection_gdop`` is the rounded and swap-polished selection; where
+    ``gap`` = selection - bound is ~0 that selection is a certified optimum *among the candidates*.
+    ``closed_form`` is the trace bound for the mount's largest radius (valid for all layouts, often
+    not attainable there); ``relaxation_tighter`` says whether the relaxation improves on it.
+    """
+
+    label: str
+    description: str
+    model: str
+    n_units: int
+    unit_size: int
+    m: int
+    status: str
+    bound_gdop: float | None
+    selection_gdop: float
+    gap: float | None
+    closed_form: float
+    closed_form_note: str
+    relaxation_tighter: bool
+    time_s: float
+    selection_layout: Layout | None = None
+
+    def statement(self) -> str:
+        if self.bound_gdop is None:
+            return f"relaxation status {self.status}: no bound"
+        s = (f"no selection of {self.n_units} of these {self.m} candidate units has model-{self.model} GDOP below "
+             f"{self.bound_gdop:.6f}; the rounded+polished selection has {self.selection_gdop:.6f} "
+             f"(gap {self.gap:.3g})")
+        if self.relaxation_tighter:
+            s += f"; tighter than the closed-form {self.closed_form:.6f} ({self.closed_form_note})"
+        else:
+            s += f"; no tighter than the closed-form {self.closed_form:.6f} ({self.closed_form_note})"
+        return s
+
+
+def relaxation_certificate(candidates, n_units: int, *, model: str, closed_form: float, closed_form_note: str,
+                           label: str, tol: float = 1e-6) -> RelaxationCertificate:
+    """Solve the A-optimal relaxation on ``candidates`` and state what it certifies (see the class)."""
+    from .relax import relax
+
+    r = relax(candidates, n_units, model=model, criterion="A")
+    tighter = bool(r.bound_gdop is not None and r.bound_gdop > closed_form * (1 + tol))
+    lay = candidates.layout(r.selection, name=label) if math.isfinite(r.polished_gdop) else None
+    return RelaxationCertificate(
+        label=label, description=candidates.description, model=str(model), n_units=n_units, unit_size=candidates.k,
+        m=candidates.m, status=r.status, bound_gdop=r.bound_gdop, selection_gdop=r.polished_gdop, gap=r.gap,
+        closed_form=closed_form, closed_form_note=closed_form_note, relaxation_tighter=tighter, time_s=r.time_s,
+        selection_layout=lay,
+    )
+
+
+@dataclass(frozen=True)
+class StartsStudy:
+    """Multi-start success with random starts vs starts drawn around the relaxation's selection.
+
+    Each relaxation start is the rounded selection's theta plus ``sigma`` times a standard normal
+    draw (start 0 unperturbed), normalised; random starts are uniform on the manifold, as in
+    :func:`layout_opt.optimize.optimize`. Both use the same solver and options. A start succeeds
+    when its end value is within ``tol`` of the best value seen by either group.
+    """
+
+    problem: str
+    solver: str
+    starts: int
+    sigma: float
+    seed: int
+    best: float
+    tol: float
+    random_values: tuple[float, ...]
+    random_status: tuple[str, ...]
+    relax_values: tuple[float, ...]
+    relax_status: tuple[str, ...]
+    relaxation_gdop: float
+    relaxation_bound: float | None
+    time_random_s: float
+    time_relax_s: float
+
+    @property
+    def random_successes(self) -> int:
+        return sum(1 for v in self.random_values if v - self.best <= self.tol)
+
+    @property
+    def relax_successes(self) -> int:
+        return sum(1 for v in self.relax_values if v - self.best <= self.tol)
+
+
+def relaxation_starts_study(problem: DesignProblem, candidates, *, starts: int = 12, sigma: float = 0.05,
+                            seed: int = 0, solver: str = "ipopt", tol: float = 1e-6) -> StartsStudy:
+    """Compare random starts with relaxation-seeded starts on a one-piece (sphere) problem."""
+    from .optimize import check_options, get_solver
+    from .optimize.multistart import piece_point, start_seeds
+    from .relax import relax
+
+    pieces = problem.subproblems()
+    if len(pieces) != 1:
+        raise ValueError("the starts study needs a one-piece problem (not model 9's face patterns)")
+    piece = pieces[0]
+    compiled = problem.compile(piece)
+    lb, ub = piece.param.bounds()
+    opts = check_options(solver, {}, n_constraints=problem.n_constraint_rows)
+    info = get_solver(solver)
+    unit = {"single": 1, "dual": 2, "triaxial": 3}[problem.units]
+    r = relax(candidates, problem.n // unit, model=problem.compiled_model, criterion="A")
+    theta0 = piece.param.from_layout(candidates.layout(r.selection))
+    seeds = start_seeds(seed, starts)
+
+    def run(x0, s):
+        res = info.solve(compiled, x0, lb, ub, options=opts, seed=s)
+        pt = piece_point(problem, piece, np.clip(np.asarray(res.x), lb, ub))
+        ok = pt["max_violation"] <= 1e-8 and math.isfinite(pt["objective"])
+        return (pt["objective"] if ok else math.inf), res.status
+
+    t0 = time.perf_counter()
+    rand = [run(piece.param.random(np.random.default_rng(s)), s) for s in seeds]
+    t1 = time.perf_counter()
+    rng = np.random.default_rng(seed)
+    rel = []
+    for k, s in enumerate(seeds):
+        x0 = theta0 if k == 0 else piece.param.normalise(theta0 + sigma * rng.standard_normal(theta0.size))
+        rel.append(run(x0, s))
+    t2 = time.perf_counter()
+    best = min(v for v, _ in rand + rel)
+    return StartsStudy(
+        problem=problem.name, solver=solver, starts=starts, sigma=sigma, seed=seed, best=best, tol=tol,
+        random_values=tuple(v for v, _ in rand), random_status=tuple(s for _, s in rand),
+        relax_values=tuple(v for v, _ in rel), relax_status=tuple(s for _, s in rel),
+        relaxation_gdop=r.polished_gdop, relaxation_bound=r.bound_gdop, time_random_s=t1 - t0, time_relax_s=t2 - t1,
+    )
+
+
+def relaxation_cases(size: float = 0.035) -> list[dict[str, Any]]:
+    """The candidate sets where the closed-form bound is not tight or the mount is not a sphere.
+
+    Each entry: label, candidates, n_units, model, closed-form bound and its note, and (model 9) the
+    DesignProblem whose exact face-pattern enumeration gives the true optimum for comparison.
+    """
+    from .model import lower_bounds
+    from .relax import Candidates, cube_candidates, sphere_candidates
+
+    g = np.linspace(-1.0, 1.0, 7)
+    board = np.array([[x, y, 0.0] for x in g for y in g]) * size
+    triads = np.repeat(np.eye(3)[None], len(board), axis=0)
+    i = np.arange(60) + 0.5
+    z = 1 - 2 * i / 60
+    phi = math.pi * (1 + math.sqrt(5)) * i
+    fib = np.stack([np.sqrt(1 - z**2) * np.cos(phi), np.sqrt(1 - z**2) * np.sin(phi), z], axis=1)
+    faces = np.vstack([np.eye(3), -np.eye(3)])
+    m9 = sphere_candidates(20, size, units="dual", angles=4, extra_points=faces).exact_for("9")
+    return [
+        {"label": "cube-single-12", "candidates": cube_candidates(5, size), "n_units": 12, "model": "6",
+         "closed_form": lower_bounds(12, radius_ratio=math.sqrt(3)).gdop,
+         "note": "trace bound with |r| <= sqrt(3) a (cube of half-side a)"},
+        {"label": "board-triads-12",
+         "candidates": Candidates(board, triads, size, "planar board |x|, |y| <= a, z = 0 (7 x 7 grid), "
+                                                       "body-aligned triads"),
+         "n_units": 4, "model": "6", "closed_form": lower_bounds(12, radius_ratio=math.sqrt(2), units="triaxial").gdop,
+         "note": "triad trace bound with |r| <= sqrt(2) a (board corners)"},
+        {"label": "sphere-triads-15",
+         "candidates": Candidates(fib * size, np.repeat(np.eye(3)[None], 60, axis=0), size,
+                                  "60 Fibonacci points on the sphere |r| = a, body-aligned triads"),
+         "n_units": 5, "model": "6", "closed_form": lower_bounds(15, units="triaxial").gdop,
+         "note": "triad trace bound sqrt(22.5/N), not attained by 5 triads (optimiser: 1.226687)"},
+        {"label": "model9-dual-10", "candidates": m9, "n_units": 5, "model": "9",
+         "closed_form": lower_bounds(10).gdop, "note": "sqrt(18/N), 6-column",
+         "problem": DesignProblem(name="model9-dual-10", n=10, size=size, units="dual", axes="tangent", model="9")},
+        {"label": "model9-dual-12", "candidates": m9, "n_units": 6, "model": "9",
+         "closed_form": lower_bounds(12).gdop, "note": "sqrt(18/N), 6-column (attained: the paper's layout)",
+         "problem": DesignProblem(name="model9-dual-12", n=12, size=size, units="dual", axes="tangent", model="9")},
+    ]

@@ -15,7 +15,7 @@ from ..config.common import read_yaml_mapping
 from ..config.layout_file import load_layout
 from ..config.problem import load_problem_file
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, dump_json
+from ..io import atomic_write_text, dump_json
 from ..verify import Tolerances, verification_dict, verify
 
 HELP = "check that a layout is a KKT point / local / global minimum of a problem (stationarity, Hessian)"
@@ -30,6 +30,9 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--problem", metavar="YAML", help="problem YAML file the layout is checked against")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.add_argument("--table", metavar="DIR", help="verify the spec's problems x layouts, write DIR/table.{json,md}")
+    p.add_argument("--relaxation", metavar="DIR",
+                   help="relaxation certificates (cube, board triads, model 9) and the relaxation-vs-random starts "
+                        "study; writes DIR/relaxation.{json,md} and DIR/relaxation_starts.png")
     p.add_argument("--spec", metavar="YAML", default=DEFAULT_SPEC,
                    help=f"with --table: problems and layouts to check (default {DEFAULT_SPEC})")
     p.add_argument("--gradient-tol", type=float, metavar="T", default=Tolerances.gradient,
@@ -43,6 +46,14 @@ def run(args: argparse.Namespace) -> int:
         if not (math.isfinite(val) and val > 0):
             raise InputError(f"{flag}: expected a positive number, got {val!r}")
     tol = Tolerances(gradient=args.gradient_tol, zero=args.zero_tol)
+    if args.relaxation:
+        if args.layout or args.problem or args.table:
+            raise InputError("--relaxation runs its own fixed cases; give no LAYOUT, --problem or --table")
+        data = relaxation_report()
+        write_relaxation(Path(args.relaxation), data)
+        print(relaxation_markdown(data), end="")
+        print(f"written: {args.relaxation}/relaxation.json, relaxation.md, relaxation_starts.png")
+        return 0
     if args.table:
         if args.layout or args.problem:
             raise InputError("--table runs the spec's problems and layouts; give no LAYOUT or --problem")
@@ -175,7 +186,93 @@ certify_tol of the closed-form bound.
 
 
 def write_table(out: Path, rows: list[dict]) -> None:
-    with atomic_directory(out) as tmp:
-        tmp = Path(tmp)
-        atomic_write_text(tmp / "table.json", dump_json(rows))
-        atomic_write_text(tmp / "table.md", _README + table_markdown(rows))
+    """table.json and table.md, each written atomically (other files in ``out`` are kept)."""
+    atomic_write_text(out / "table.json", dump_json(rows))
+    atomic_write_text(out / "table.md", _README + table_markdown(rows))
+
+
+STARTS_STUDY = {"n": 11, "units": "single", "axes": "tangent", "model": "11", "grid": 30, "angles": 4,
+                "starts": 24, "sigma": 0.05, "seed": 0}
+
+
+def relaxation_report(size: float = 0.035) -> dict:
+    """Certificates on the standard candidate sets and the starts study (rounded like the table)."""
+    import warnings
+
+    from ..optimize import optimize
+    from ..problem import DesignProblem
+    from ..relax import sphere_candidates
+    from ..verify import relaxation_cases, relaxation_certificate, relaxation_starts_study
+
+    certs = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # cvxpy's "solution may be inaccurate": the status says it
+        for case in relaxation_cases(size):
+            c = relaxation_certificate(case["candidates"], case["n_units"], model=case["model"],
+                                       closed_form=case["closed_form"], closed_form_note=case["note"],
+                                       label=case["label"])
+            entry = {"label": c.label, "candidates": c.description, "m": c.m, "unit_size": c.unit_size,
+                     "n_units": c.n_units, "n": c.n_units * c.unit_size, "model": c.model, "status": c.status,
+                     "relaxation_bound_gdop": c.bound_gdop, "selection_gdop": c.selection_gdop, "gap": c.gap,
+                     "closed_form": c.closed_form, "closed_form_note": c.closed_form_note,
+                     "relaxation_tighter": c.relaxation_tighter, "certifies": c.statement()}
+            if "problem" in case:  # model 9: the exact face-pattern enumeration over the whole mount
+                res = optimize(case["problem"], starts=2, seed=0)
+                entry["exact_optimum_gdop"] = res.best.objective if res.best else None
+                entry["exact_optimum_piece"] = res.best.piece if res.best else None
+            certs.append(entry)
+        st = STARTS_STUDY
+        prob = DesignProblem(name=f"starts-{st['units']}-{st['axes']}-{st['n']}-model{st['model']}", n=st["n"],
+                             size=size, units=st["units"], axes=st["axes"], model=st["model"])
+        cand = sphere_candidates(st["grid"], size, units=st["units"], angles=st["angles"])
+        study = relaxation_starts_study(prob, cand, starts=st["starts"], sigma=st["sigma"], seed=st["seed"])
+    starts = {
+        "problem": study.problem, "objective": prob.objective_name, "model": prob.model, "solver": study.solver,
+        "starts": study.starts, "sigma": study.sigma, "seed": study.seed, "tol": study.tol, "best": study.best,
+        "closed_form": prob.bound(), "candidates": cand.description,
+        "relaxation_selection_gdop": study.relaxation_gdop, "relaxation_bound_gdop": study.relaxation_bound,
+        "random": {"values": list(study.random_values), "status": list(study.random_status),
+                   "successes": study.random_successes},
+        "relaxation": {"values": list(study.relax_values), "status": list(study.relax_status),
+                       "successes": study.relax_successes},
+    }
+    return _rounded({"certificates": certs, "starts": starts, "settings": dict(STARTS_STUDY)})
+
+
+def relaxation_markdown(data: dict) -> str:
+    out = ["| case | candidates | N | model | relaxation bound | rounded+polished | closed-form | tighter | "
+           "exact optimum (model 9 enumeration) |", "|" + "---|" * 9]
+    for c in data["certificates"]:
+        rb = "-" if c["relaxation_bound_gdop"] is None else f"{c['relaxation_bound_gdop']:.6f}"
+        ex = c.get("exact_optimum_gdop")
+        desc = c["candidates"].replace("|", "")  # no table pipes
+        out.append(f"| {c['label']} | {c['m']}: {desc} | {c['n']} | {c['model']} | {rb} | "
+                   f"{c['selection_gdop']:.6f} | {c['closed_form']:.6f} | {'yes' if c['relaxation_tighter'] else 'no'}"
+                   f" | {'-' if ex is None else f'{ex:.6f}'} |")
+    s = data["starts"]
+    out += ["", f"Starts study ({s['problem']}, {s['solver']}, {s['starts']} starts each): random "
+                f"{s['random']['successes']}/{s['starts']}, relaxation-seeded {s['relaxation']['successes']}/"
+                f"{s['starts']} reach the best value {s['best']:.9f} (within {s['tol']:g})."]
+    return "\n".join(out) + "\n"
+
+
+_RELAX_README = """# The convex relaxation as a certificate and as a source of starts
+
+Produced by `layout-opt verify --relaxation results/verify` (code: `relaxation_certificate`,
+`relaxation_starts_study`, `relaxation_cases` in `layout_opt/verify.py`, on `layout_opt.relax.relax`);
+`tests/test_relax_integration.py` checks it. What a relaxation bound certifies: no selection of n units
+**from that candidate set** has a lower effective GDOP. It is not a bound for layouts off the candidates;
+the closed-form trace bound is valid for every layout on the mount but may be unattainable. "tighter" =
+the relaxation bound exceeds the closed form, i.e. it proves something the closed form does not.
+
+"""
+
+
+def write_relaxation(out: Path, data: dict) -> None:
+    from ..plots import save_figure
+    from ..plots.verify import starts_study_figure
+
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(out / "relaxation.json", dump_json(data))
+    atomic_write_text(out / "relaxation.md", _RELAX_README + relaxation_markdown(data))
+    save_figure(starts_study_figure(data["starts"]), out / "relaxation_starts.png")
