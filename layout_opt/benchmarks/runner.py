@@ -399,6 +399,8 @@ def render_table(d: dict) -> str:
                  f"{_fmt(sw.get('starts_per_problem'))} starts each, {sw['repeats']} runs):")
     lines.append(f"   1 worker  {_ts(sw['time_1_worker'])}")
     lines.append(f"   2 workers {_ts(sw['time_2_workers'])}")
+    lines.append(f"   problems' own times summed: {sw['sum_task_time_s_1_worker']:.3g} s with 1 worker, "
+                 f"{sw['sum_task_time_s_2_workers']:.3g} s with 2 (longer = the workers shared cores)")
     lines.append(f"   speedup {d['sweep_speedup_2_workers']:.3g}, parallel efficiency "
                  f"{d['sweep_parallel_efficiency']:.3g} (target: whole sweep < {sw['target_s']:g} s on 2 cores)")
     lines.append("")

@@ -29,6 +29,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+import numpy as np
+
 from .indices import timing_summary
 
 __all__ = ["FAMILIES", "fallback_problems", "run_sweep_benchmark", "DESIGN_CARD"]
@@ -135,15 +137,19 @@ def run_sweep_benchmark(*, quick: bool = False, repeats: int | None = None, star
     why_not = "quick run" if quick else "forced" if force_fallback else _shipped_sweep_missing(card_path)
     out: dict = {"quick": bool(quick), "workers_timed": [1, 2]}
     times = None
+    task_sums: dict[int, list[float]] = {1: [], 2: []}
     if not why_not:
         try:
-            times = _shipped_times(out, card_path, repeats or 2)
+            times = _shipped_times(out, card_path, repeats or 2, task_sums)
         except RuntimeError as exc:  # the sweep module failed: time the fallback and say why
             why_not = "run_sweep failed: " + str(exc).strip().splitlines()[-1][:300]
             out = {"quick": bool(quick), "workers_timed": [1, 2]}
+            task_sums = {1: [], 2: []}
     if times is None:
         times = _fallback_times(out, repeats or (1 if quick else 3), starts or (2 if quick else 4), seed,
-                                quick=quick, max_problems=max_problems, reason=why_not)
+                                task_sums, quick=quick, max_problems=max_problems, reason=why_not)
+    for w, key in ((1, "1_worker"), (2, "2_workers")):  # CPU contention shows as longer tasks with 2 workers
+        out[f"sum_task_time_s_{key}"] = float(np.median(task_sums[w]))
     out["time_1_worker"] = timing_summary(times[1])
     out["time_2_workers"] = timing_summary(times[2])
     t1, t2 = out["time_1_worker"]["median_s"], out["time_2_workers"]["median_s"]
@@ -155,7 +161,8 @@ def run_sweep_benchmark(*, quick: bool = False, repeats: int | None = None, star
     return out
 
 
-def _shipped_times(out: dict, card_path: Path, repeats: int) -> dict[int, list[float]]:
+def _shipped_times(out: dict, card_path: Path, repeats: int,
+                   task_sums: dict[int, list[float]]) -> dict[int, list[float]]:
     from .memory import run_isolated
 
     out["sweep_source"] = ("run_sweep:problems/sweeps/design-card.yaml" if card_path == DESIGN_CARD
@@ -170,6 +177,7 @@ def _shipped_times(out: dict, card_path: Path, repeats: int) -> dict[int, list[f
             r = run_isolated("layout_opt.benchmarks.sweep:timed_shipped_run",
                              kwargs={"workers": w, "card": str(card_path)})
             times[w].append(r["result"]["time_s"])
+            task_sums[w].append(r["result"]["sum_task_time_s"])
             runs.append({"workers": w, **r["result"], "memory": r["memory"]})
     out["runs"] = runs
     for k in ("problems", "starts_per_problem", "certified", "sum_task_time_s"):
@@ -177,8 +185,8 @@ def _shipped_times(out: dict, card_path: Path, repeats: int) -> dict[int, list[f
     return times
 
 
-def _fallback_times(out: dict, repeats: int, starts: int, seed: int, *, quick: bool, max_problems: int | None,
-                    reason: str) -> dict[int, list[float]]:
+def _fallback_times(out: dict, repeats: int, starts: int, seed: int, task_sums: dict[int, list[float]], *,
+                    quick: bool, max_problems: int | None, reason: str) -> dict[int, list[float]]:
     problems = fallback_problems(quick=quick)[:max_problems]
     out["sweep_source"] = "fallback:optimize-in-ProcessPoolExecutor"
     out["fallback_reason"] = reason
@@ -196,6 +204,7 @@ def _fallback_times(out: dict, repeats: int, starts: int, seed: int, *, quick: b
         for w in (1, 2):
             t, res = _time_pool(problems, w, starts, seed)
             times[w].append(t)
+            task_sums[w].append(sum(r["time_s"] for r in res))
             if w == 1 and not per_problem:
                 per_problem = res
     out["per_problem_1_worker"] = per_problem
