@@ -59,7 +59,7 @@ def test_every_orbit_type_gives_invariant_layouts_for_random_parameters(group, u
 
 @pytest.mark.parametrize(("group", "units", "tangent"),
                          [("Oh", "dual", True), ("Oh", "single", False), ("T", "single", False), ("I", "single", False),
-                          ("D4", "dual", True)])
+                          ("D4", "dual", True), ("T", "triaxial", False), ("Oh", "triaxial", False)])
 def test_orbit_sizes_agree_with_the_symmetry_module(group, units, tangent):
     axes = "tangent" if tangent else "free"
     sizes = sorted({t.size for t in orbit_types(group, units, axes)})
@@ -71,7 +71,7 @@ def test_orbit_sizes_agree_with_the_symmetry_module(group, units, tangent):
 @pytest.mark.parametrize(("group", "units", "axes", "n", "model"),
                          [("T", "single", "free", 12, "6"), ("D3", "dual", "tangent", 12, "6"),
                           ("C3", "single", "tangent", 9, "6"), ("Td", "triaxial", "aligned", 12, "6"),
-                          ("O", "single", "tangent", 12, "12")])
+                          ("O", "single", "tangent", 12, "12"), ("T", "triaxial", "free", 12, "6")])
 def test_optimised_symmetric_results_are_invariant(group, units, axes, n, model):
     prob = DesignProblem(name="s", n=n, size=0.03, units=units, axes=axes, model=model, symmetry=group, max_pieces=3)
     res = optimize(prob, starts=2, seed=0)
@@ -79,6 +79,8 @@ def test_optimised_symmetric_results_are_invariant(group, units, axes, n, model)
     lay = res.best_layout
     assert is_invariant(lay.positions, lay.axes, point_group(group), tol=1e-7)
     assert res.facts["invariant_under_group"] is True
+    if units == "triaxial" and group == "T":  # four free triads on a tetrahedron (the triad cycled by C3)
+        assert res.certified and res.best.objective == pytest.approx(math.sqrt(22.5 / 12))
     for s in res.starts:  # every start's end point too, not only the best
         if s.theta:
             piece = next(p for p in prob.subproblems() if p.label == s.piece)

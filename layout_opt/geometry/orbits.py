@@ -21,8 +21,10 @@ so the seed stays in L_H and the layout stays G-invariant for every parameter va
 For two columns the polar factor is closed form: with M = U^T U (2 x 2), s = sqrt(det M) and
 t = sqrt(tr M + 2 s), M^(1/2) = (M + s I) / t, so M^(-1/2) = t (M + s I)^-1. A free triad uses the
 polar factor of its first two axes and e3 = e1 x e2, which commutes with Pi only when Pi fixes the third
-axis up to sign; orbit types that permute it are not parameterised (they are skipped, which can only
-make the search smaller, never produce a non-invariant layout). Aligned triads keep U = I: the group
+axis up to sign; when the stabiliser permutes the third axis (e.g. a three-fold axis through the point
+cycling the triad), the seed triad is U = R U0 with R = Cay(omega) a Cayley rotation and omega in
+{omega : det(h) h omega = omega for h in H}: then h R h^-1 = R, so h U = R h U0 = U Pi_h (a chart of
+the invariant frames around U0 that misses only half-turns). Aligned triads keep U = I: the group
 must then consist of signed permutations (else its images would not be aligned).
 
 Representatives come from the special points and directions of the group (rotation axes, mirror
@@ -73,6 +75,7 @@ class OrbitType:
     rep_point: tuple
     rep_axes: tuple
     label: str
+    axes_mode: str = "linear"  # "rotation": free triad U = Cay(omega) U0, omega in axes_basis (see notes)
 
     @property
     def n_point(self) -> int:
@@ -120,6 +123,21 @@ def _polar2(ops_ca, u1, u2):
     det = (m11 + s) * (m22 + s) - m12 * m12
     a11, a12, a22 = t * (m22 + s) / det, -t * m12 / det, t * (m11 + s) / det
     return u1 * a11 + u2 * a12, u1 * a12 + u2 * a22
+
+
+def _cayley_frame(ca, omega, u0_rows: np.ndarray) -> list:
+    """Columns of Cay(omega) U0 (U0 given as rows), Cay(w) = I + 2 ([w/2]x + [w/2]x^2) / (1 + |w/2|^2):
+    a rational, everywhere-smooth rotation (all rotations but the half-turns), the identity at 0."""
+    if omega is None:
+        return [ca.DM(v) if ca is not None else np.array(v) for v in u0_rows]
+    w = omega / 2
+    if ca is None:
+        kx = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+        r = np.eye(3) + 2 * (kx + kx @ kx) / (1 + float(w @ w))
+        return [r @ v for v in u0_rows]
+    kx = ca.vertcat(ca.horzcat(0, -w[2], w[1]), ca.horzcat(w[2], 0, -w[0]), ca.horzcat(-w[1], w[0], 0))
+    r = ca.DM.eye(3) + 2 * (kx + ca.mtimes(kx, kx)) / (1 + ca.dot(w, w))
+    return [ca.mtimes(r, ca.DM(v)) for v in u0_rows]
 
 
 def _candidates(group: PointGroup, units: str, tangent: bool, aligned: bool,
@@ -186,8 +204,7 @@ def orbit_types(group_name: str, units: str, axes: str, seed: int = 0) -> tuple[
             if pi is not None:
                 stab.append(i)
                 pis.append(pi)
-        if k == 3 and not aligned and any(abs(abs(pi[2, 2]) - 1) > 1e-9 for pi in pis):
-            continue  # the stabiliser moves the third axis of a free triad: not parameterised (see notes)
+        rotation = k == 3 and not aligned and any(abs(abs(pi[2, 2]) - 1) > 1e-9 for pi in pis)
         # canonical key under conjugation: min over g of the sorted (g h g^-1, Pi_h)
         conj = []
         for g in range(group.order):
@@ -199,6 +216,10 @@ def orbit_types(group_name: str, units: str, axes: str, seed: int = 0) -> tuple[
         bp = _null(np.vstack([mats[h] - np.eye(3) for h in stab]))
         if aligned:
             bu = np.zeros((0, 9))
+        elif rotation:
+            # frames R U0 stay invariant iff h R h^-1 = R for h in H; with R = Cay(omega) that is
+            # det(h) h omega = omega (h [w]x h^T = det(h) [h w]x)
+            bu = _null(np.vstack([np.linalg.det(mats[h]) * mats[h] - np.eye(3) for h in stab]))
         else:
             # vec(h U) = (I_k kron h) vec U, vec(U Pi) = (Pi^T kron I_3) vec U (column-major vec)
             rows = [np.kron(np.eye(k), mats[h]) - np.kron(pi.T, np.eye(3)) for h, pi in zip(stab, pis, strict=True)]
@@ -218,7 +239,7 @@ def orbit_types(group_name: str, units: str, axes: str, seed: int = 0) -> tuple[
                  f"{len(bu)}-dim axis set)")
         found[key] = OrbitType(size=size, point_basis=tuple(map(tuple, bp)), axes_basis=tuple(map(tuple, bu)),
                                cosets=tuple(cosets), rep_point=tuple(p), rep_axes=tuple(map(tuple, u_rows)),
-                               label=label)
+                               label=label, axes_mode="rotation" if rotation else "linear")
     return tuple(sorted(found.values(), key=lambda t: (t.size, -t.n_point - t.n_axes, t.label)))
 
 
@@ -297,7 +318,7 @@ class SymmetricParameterisation:
         k = self.unit_size
         for t in self._types:
             bp = np.array(t.point_basis).reshape(-1, 3)
-            bu = np.array(t.axes_basis).reshape(-1, 3 * k)
+            bu = np.array(t.axes_basis).reshape(-1, 3 if t.axes_mode == "rotation" else 3 * k)
             zp, zu = theta[o: o + t.n_point], theta[o + t.n_point: o + t.n_point + t.n_axes]
             o += t.n_point + t.n_axes
             if ca is None:
@@ -309,7 +330,9 @@ class SymmetricParameterisation:
                 p = p / ca.sqrt(ca.dot(p, p))
                 vec = ca.mtimes(ca.DM(bu.T), zu) if t.n_axes else None
             cols = []
-            if self.axes == "aligned":
+            if t.axes_mode == "rotation":
+                cols = _cayley_frame(ca, vec, np.array(t.rep_axes))
+            elif self.axes == "aligned":
                 cols = [np.eye(3)[j] for j in range(3)]
                 if ca is not None:
                     cols = [ca.DM(c) for c in cols]
@@ -362,11 +385,16 @@ class SymmetricParameterisation:
         """Coordinates of the normalised seed (p^ and orthonormal axes projected back on the bases)."""
         theta = np.asarray(theta, dtype=float)
         out = []
+        o = 0
         for t, p, cols in self._seed_units(theta, None):
             out += list(np.array(t.point_basis).reshape(-1, 3) @ p)
-            if t.n_axes:
+            o += t.n_point
+            if t.axes_mode == "rotation":  # a chart: the rotation coordinates are kept as they are
+                out += list(theta[o: o + t.n_axes])
+            elif t.n_axes:
                 vec = np.concatenate(cols)
                 out += list(np.array(t.axes_basis).reshape(-1, 3 * self.unit_size) @ vec)
+            o += t.n_axes
         return np.array(out, dtype=float)
 
     def random(self, rng: np.random.Generator) -> np.ndarray:
