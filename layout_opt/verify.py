@@ -328,19 +328,25 @@ def _generators(layout_x: np.ndarray, layout_u: np.ndarray, unit: int) -> tuple[
 
 def _within(cands: list[np.ndarray], emb_basis: np.ndarray, z: np.ndarray, k_basis: np.ndarray,
             tol: float) -> np.ndarray:
-    """Reduced coordinates (orthonormal columns, in Z coordinates) of the tangent candidates lying in span K."""
-    cols = []
-    for v in cands:
-        nv = np.linalg.norm(v)
-        if nv == 0:
-            continue
-        c = emb_basis.T @ v
-        if np.linalg.norm(v - emb_basis @ c) > tol * nv:
-            continue  # not tangent to this manifold
-        cols.append(z.T @ c)
+    """Reduced coordinates (orthonormal columns, in Z coordinates) of span(cands) ∩ tangent space ∩ span K.
+
+    A combination of candidates may be tangent where no single one is (a dual unit's in-plane rotation
+    is a combination of the three body-axis generators of its axes): the tangent part of the span is
+    null((I - E E^T) C) mapped by E^T C.
+    """
+    cols = [v / np.linalg.norm(v) for v in cands if np.linalg.norm(v) > 0]
     if not cols:
         return np.zeros((z.shape[1], 0))
-    span = _orth(np.array(cols).T)
+    c = _orth(np.array(cols).T)  # orthonormal basis of the candidates' span (embedding space)
+    off = c - emb_basis @ (emb_basis.T @ c)
+    _, s, vt = np.linalg.svd(off, full_matrices=True)
+    keep = np.ones(c.shape[1], dtype=bool)
+    keep[: s.size] = s <= tol
+    alpha = vt[keep].T  # combinations with no component off the tangent space
+    if alpha.shape[1] == 0:
+        return np.zeros((z.shape[1], 0))
+    tangent = z.T @ (emb_basis.T @ (c @ alpha))
+    span = _orth(tangent)
     return _in_k(span, k_basis)
 
 

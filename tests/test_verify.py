@@ -153,18 +153,17 @@ def test_kkt_conditions_multipliers_and_dual_signs():
     assert not k.checks[1].passed
 
 
-def test_active_epsilon_constraint_at_an_optimiser_solution():
-    """A problem whose cap binds: min p_gdop s.t. gdop <= cap, solved by IPOPT, verifies as a KKT point."""
+def test_inactive_epsilon_constraint_at_an_optimiser_solution():
+    """A cap that does not bind (gdop <= 1.38 while the optimum has 1.3693): no active row, zero multiplier,
+    and the optimiser's best layout verifies as a stationary, certified point."""
     from layout_opt.optimize import optimize
 
-    base = _problem("triaxial-12.yaml")
-    # for aligned triads p_gdop = 3/sqrt(N) always; the gdop cap is what binds with w_gdop objective
     prob = DesignProblem(name="cap", n=12, size=0.035, units="triaxial", axes="aligned", model="6",
-                         objective=(("w_gdop", 1.0),), constraints=(("gdop", 1.38),))
+                         objective=(("gdop", 1.0),), constraints=(("gdop", 1.38),))
     res = optimize(prob, starts=2, seed=1)
     v = verify(prob, res.best_layout)
-    assert v.stationary and v.feasible, verification_dict(v)["checks"]
-    assert base.n == prob.n
+    assert v.active == () and v.multipliers == (0.0,)
+    assert v.stationary and v.feasible and v.certified_global, verification_dict(v)["checks"]
 
 
 def test_cli_json_and_text(capsys):
@@ -207,3 +206,28 @@ def test_model_layout_fixture_sanity():
     # the square layout of the saddle test is what its file says
     lay = load_layout(SQUARE)
     assert isinstance(lay, Layout) and lay.n == 12 and np.allclose(np.linalg.norm(lay.positions, axis=1), 0.035)
+
+
+def test_pareto_epsilon_points_are_kkt_points_with_positive_multipliers():
+    """Cross-check of two modules: a point of the committed GDOP-sensitivity front minimises GDOP subject
+    to sensitivity <= its bound, so verify must find the constraint active with a multiplier > 0."""
+    import yaml
+
+    sec = yaml.safe_load((ROOT / "problems/pareto/gdop-sensitivity-12.yaml").read_text())["sensitivity"]
+    front = json.loads((ROOT / "results/pareto/gdop-sensitivity-12/front.json").read_text())
+    pts = [p for p in front["front"] if p["method"] == "epsilon" and p["status"] == "converged"][:2]
+    assert pts
+    for p in pts:
+        # the bound is stored to 9 digits and the layout file rounds positions: pad the cap by 1e-7
+        prob = DesignProblem(name="eps", n=12, size=0.035, units="dual", axes="tangent", model="6",
+                             objective=(("gdop", 1.0),), constraints=(("sensitivity", p["bound"] * (1 + 1e-7)),),
+                             sensitivity=json.dumps(sec))
+        v = verify(prob, load_layout(ROOT / "results/pareto/gdop-sensitivity-12" / p["file"]))
+        assert v.active == (0,) and v.multipliers[0] > 1.0
+        assert v.stationary and v.feasible
+        # gravity and the excitation fix the body frame: no whole-body rotation is a symmetry here;
+        # the zero modes are the dual units' in-plane angles
+        assert v.zero_mode_explanation["rotations"] == 0
+        assert v.zero_mode_explanation["unexplained"] == 0
+        assert v.classification == "strict_local_minimum"
+        assert not v.certified_global  # the cap binds: GDOP above its closed-form bound
