@@ -265,3 +265,27 @@ def test_bad_mount_input_is_one_line():
         problem_from_mapping({**base, "mount": "cube", "min_separation": 0.2})
     with pytest.raises(InputError, match="^symmetry: symmetry is implemented on the sphere only"):
         problem_from_mapping({**base, "mount": "cube", "symmetry": "Oh"})
+
+
+def test_sites_respect_separation_and_keep_out_filters():
+    pts = [[0.03 * a, 0.03 * b, 0.03 * c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)]
+    pts += [[0.03, 0.03, 0.025], [0.03, 0, 0], [-0.03, 0, 0], [0, 0.03, 0], [0, -0.03, 0]]  # one 5 mm from a corner
+    base = {"name": "s", "n": 6, "size": 0.03, "mount": "sites", "units": "single", "axes": "free", "model": "6",
+            "sites": [{"point": p} for p in pts]}
+    prob, _ = problem_from_mapping({**base, "min_separation": 0.01, "keep_out": [{"direction": [0, 0, -1],
+                                                                                   "angle_deg": 60}]})
+    res = optimize(prob, starts=1)
+    pos = res.best_layout.positions
+    d = min(np.linalg.norm(a - b) for a, b in itertools.combinations(pos, 2))
+    assert d >= 0.01 and np.all(pos[:, 2] >= 0)  # the bottom corners lie 54.7 deg from -z: excluded
+    free = optimize(problem_from_mapping(base)[0], starts=1)
+    assert free.best.objective <= res.best.objective  # the filters only remove selections
+    assert res.facts["mount_constraints"]["min_separation"]["violation"] == 0.0
+
+
+def test_mirror_symmetry_mapping_form():
+    base = {"name": "p", "n": 12, "size": 0.035, "units": "single", "axes": "free", "model": "6"}
+    prob, _ = problem_from_mapping({**base, "symmetry": {"mirror": "zx"}})
+    assert prob.symmetry == "mirror:zx"
+    with pytest.raises(InputError, match="^symmetry: expected a point-group name"):
+        problem_from_mapping({**base, "symmetry": {"mirror": "xz"}})

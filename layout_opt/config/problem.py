@@ -17,7 +17,8 @@
     solver: {name: ipopt, starts: 20, seed: 0, workers: 1, options: {}}
     # mounts (issue 4): cube (size = half-side a), plane (half_width: b, board |x| <= a, |y| <= b, z = 0),
     # cylinder (size = radius R, height: h, lateral surface), sites (sites: [{point: [x, y, z], axes: [...]}])
-    symmetry: Oh                 # optional point group (sphere): union of orbits of seed units
+    symmetry: Oh                 # optional point group (sphere): union of orbits of seed units; also
+                                 # "mirror:xy" or {mirror: xy|yz|zx}
     min_separation: 0.01         # optional [m] between units
     keep_out: [{direction: [0, 0, 1], angle_deg: 30}]   # optional cones no unit may enter
     max_per_face: 2              # optional (cube)
@@ -154,7 +155,7 @@ class ProblemFile(BaseModel):
     half_width: Any = None
     height: Any = None
     sites: list[SiteSpec] | None = None
-    symmetry: str | None = None
+    symmetry: Any = None
     min_separation: Any = None
     keep_out: list[KeepOutSpec] = Field(default_factory=list)
     max_per_face: int | None = Field(default=None, ge=1)
@@ -182,6 +183,16 @@ class ProblemFile(BaseModel):
     @classmethod
     def _size(cls, v: Any) -> float:
         return as_positive(v, "a [m]: sphere radius, cube half-side, board half-length or cylinder radius")
+
+    @field_validator("symmetry", mode="before")
+    @classmethod
+    def _symmetry(cls, v: Any) -> str | None:
+        # `symmetry: Oh`, `symmetry: "mirror:xy"` or the mapping form `symmetry: {mirror: xy}`
+        if v is None or isinstance(v, str):
+            return v
+        if isinstance(v, dict) and list(v) == ["mirror"] and v["mirror"] in ("xy", "yz", "zx"):
+            return f"mirror:{v['mirror']}"
+        raise ValueError(f"expected a point-group name (e.g. Oh, D4, mirror:xy) or {{mirror: xy|yz|zx}}, got {v!r}")
 
     @field_validator("half_width", "height", "min_separation", mode="before")
     @classmethod
