@@ -269,7 +269,7 @@ class _Scalarised:
         import casadi as ca
 
         self.problem = problem
-        self.param = problem.sphere_param()
+        self.param = _one_piece(problem).param
         self.names = names
         self.cons = cons
         theta = ca.SX.sym("theta", self.param.n_params)
@@ -316,6 +316,14 @@ class _Scalarised:
         return all(t[k] <= m**2 * (1 + FEAS_TOL) for k, m in self.problem.constraints)
 
 
+def _one_piece(problem: DesignProblem):
+    pieces = problem.subproblems()
+    if len(pieces) != 1:
+        raise ValueError(f"pareto fronts need a problem with one smooth piece; {problem.name} has {len(pieces)} "
+                         "(model 9 face patterns, cube face patterns or symmetry orbit types)")
+    return pieces[0]
+
+
 def _best_of(sc: _Scalarised, starts: list[np.ndarray], weights, ubg) -> tuple[np.ndarray | None, str, str]:
     best, best_f, best_st = None, math.inf, ("solver_error", "no start")
     for x0 in starts:
@@ -349,9 +357,7 @@ def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
     """
     if spec.sweep:
         return sweep_front(problem, spec, setup=setup, options=options)
-    if problem.model == "9":
-        raise ValueError("pareto fronts need one smooth piece; model 9's face patterns are not supported "
-                         "(use model 6, 11 or 12)")
+    _one_piece(problem)  # ValueError for several pieces (model 9, cube, symmetry)
     t_start = time.perf_counter()
     f1, f2 = spec.objectives
     opts = dict(options or {})
@@ -525,7 +531,7 @@ class _SizeObjective(_Scalarised):
         if setup is None:
             raise ValueError("the size sweep needs the problem's sensitivity: section (installation errors)")
         self.problem = problem
-        self.param = problem.sphere_param()
+        self.param = _one_piece(problem).param
         self.names = ("angular_error",)
         self.cons = ()
         self.n_g = 0

@@ -62,7 +62,6 @@ from typing import Any
 
 import numpy as np
 
-from .geometry import FacePattern
 from .model import Layout, evaluate_model
 from .problem import DesignProblem, SubProblem
 from .symbolic import INDEX_NAMES, index_traces, nuisance_sx
@@ -231,15 +230,14 @@ def kkt_conditions(grad: np.ndarray, cons: np.ndarray, jac: np.ndarray, scales: 
 
 
 def piece_for_layout(problem: DesignProblem, layout: Layout) -> SubProblem:
-    """The smooth piece of ``problem`` a layout belongs to (model 9: its face pattern).
+    """The smooth piece of ``problem`` a layout belongs to (model 9: its face pattern; cube: its faces).
 
-    Raises ValueError (why) if the layout's units are not at face points (model 9).
+    Delegates to the optimiser's own mapping (the one its ``references`` use), so the verifier and the
+    optimiser agree on every mount; raises ValueError (why) when the layout does not fit.
     """
-    if problem.model == "9":
-        pat = FacePattern.of_layout(layout)
-        return SubProblem("faces " + " ".join(_FACE_NAMES[c] for c in pat.points),
-                          FacePattern(points=pat.points, size=problem.size), "9", -math.inf)
-    return SubProblem("sphere", problem.sphere_param(), problem.compiled_model, -math.inf)
+    from .optimize import _piece_of  # the optimiser's layout -> piece mapping (all mounts)
+
+    return _piece_of(problem, layout)
 
 
 @functools.lru_cache(maxsize=32)

@@ -120,7 +120,10 @@ def run(args: argparse.Namespace) -> int:
     if args.starts is not None:
         spec = dataclasses.replace(spec, starts=args.starts)
     extra = tuple(load_layout(p) for p in refs) if ref_starts else ()
-    result = trace_front(problem, spec, setup=setup, options=options, extra_starts=extra)
+    try:
+        result = trace_front(problem, spec, setup=setup, options=options, extra_starts=extra)
+    except ValueError as exc:  # e.g. a problem with several pieces
+        raise InputError(str(exc), file=str(args.problem)) from None
     out = Path(args.out) if args.out else Path("results") / "pareto" / problem.name
     data = front_data(result, refs, setup)
     write_front(out, result, data)
