@@ -695,13 +695,13 @@ def relaxation_cases(size: float = 0.035) -> list[dict[str, Any]]:
          "closed_form": lower_bounds(12, radius_ratio=math.sqrt(3)).gdop,
          "note": "trace bound with |r| <= sqrt(3) a (cube of half-side a)"},
         {"label": "board-triads-12",
-         "candidates": Candidates(board, triads, size, "planar board |x|, |y| <= a, z = 0 (7 x 7 grid), "
+         "candidates": Candidates(board, triads, size, "planar board -a <= x, y <= a, z = 0 (7 x 7 grid), "
                                                        "body-aligned triads"),
          "n_units": 4, "model": "6", "closed_form": lower_bounds(12, radius_ratio=math.sqrt(2), units="triaxial").gdop,
          "note": "triad trace bound with |r| <= sqrt(2) a (board corners)"},
         {"label": "sphere-triads-15",
          "candidates": Candidates(fib * size, np.repeat(np.eye(3)[None], 60, axis=0), size,
-                                  "60 Fibonacci points on the sphere |r| = a, body-aligned triads"),
+                                  "60 Fibonacci points on the sphere of radius a, body-aligned triads"),
          "n_units": 5, "model": "6", "closed_form": lower_bounds(15, units="triaxial").gdop,
          "note": "triad trace bound sqrt(22.5/N), not attained by 5 triads (optimiser: 1.226687)"},
         {"label": "model9-dual-10", "candidates": m9, "n_units": 5, "model": "9",

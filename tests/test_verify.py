@@ -231,3 +231,12 @@ def test_pareto_epsilon_points_are_kkt_points_with_positive_multipliers():
         assert v.zero_mode_explanation["unexplained"] == 0
         assert v.classification == "strict_local_minimum"
         assert not v.certified_global  # the cap binds: GDOP above its closed-form bound
+
+
+def test_cli_mode_conflicts_are_input_errors(capsys):
+    assert main(["verify", str(PAPER), "--table", "x"]) == 2
+    assert "--table runs the spec's problems" in capsys.readouterr().err
+    assert main(["verify", "--relaxation", "x", "--table", "y"]) == 2
+    assert "--relaxation runs its own fixed cases" in capsys.readouterr().err
+    assert main(["verify", str(PAPER), "--problem", "p.yaml", "--zero-tol", "0"]) == 2
+    assert "--zero-tol: expected a positive number" in capsys.readouterr().err
