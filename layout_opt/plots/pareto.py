@@ -53,7 +53,11 @@ def front_figure(columns: tuple[str, str], front: list[dict], computed: list[dic
     if front:
         x, y = xy(front)
         order = np.argsort(x)
-        ax.plot(x[order], y[order], "-o", color="tab:blue", ms=5, lw=1.5, label="non-dominated front", zorder=3)
+        ax.plot(x[order], y[order], "-o", color="tab:blue", ms=5, lw=1.5, label="non-dominated front", zorder=5)
+        if len(front) == 1:
+            ax.annotate("the whole front: one point\n(no trade-off found)", (x[0], y[0]), xytext=(25, 25),
+                        textcoords="offset points", fontsize=8, arrowprops={"arrowstyle": "->", "color": "tab:blue"},
+                        color="tab:blue")
     markers = ["*", "D", "s", "^", "v", "P", "X"]
     skipped = []
     for k, r in enumerate(references):
@@ -79,7 +83,7 @@ def front_figure(columns: tuple[str, str], front: list[dict], computed: list[dic
     allv = {c: [r[c] for r in (front + computed) if r.get(c) is not None and math.isfinite(r[c])] for c in columns}
     for c, setter in ((xcol, ax.set_xscale), (ycol, ax.set_yscale)):
         v = allv[c]
-        if v and min(v) > 0 and max(v) / min(v) > 8:
+        if v and min(v) > 0 and max(v) / min(v) > 4:
             setter("log")  # the front spans decades
     if skipped:
         ax.text(0.01, 0.01, "not plotted (an objective is infinite: not identifiable): " + ", ".join(skipped),
