@@ -240,3 +240,25 @@ def test_cli_mode_conflicts_are_input_errors(capsys):
     assert "--relaxation runs its own fixed cases" in capsys.readouterr().err
     assert main(["verify", str(PAPER), "--problem", "p.yaml", "--zero-tol", "0"]) == 2
     assert "--zero-tol: expected a positive number" in capsys.readouterr().err
+
+
+def test_projected_gradient_matches_finite_differences_of_the_numpy_indices():
+    """Independent first-order check: central differences of GDOP^2 (numpy evaluate_model of the mapped
+    layout) along the verifier's orthonormal tangent basis give the same projected gradient norm."""
+    from layout_opt.verify import _functions, piece_for_layout, tangent_basis
+
+    prob = load_problem_file(ROOT / "problems/verify/single-tangent-9.yaml")[0]
+    lay = load_layout(ROOT / "problems/layouts/zou-nine-a.yaml")
+    v = verify(prob, lay)
+    piece = piece_for_layout(prob, lay)
+    theta = piece.param.from_layout(lay)
+    _, jm = _functions(prob, piece)["emb"](theta)
+    basis, _, _ = tangent_basis(np.asarray(jm, dtype=float))
+
+    def f(th):
+        return evaluate_model(piece.param.layout(th), "6").indices.gdop ** 2
+
+    h = 1e-6
+    g = np.array([(f(theta + h * b) - f(theta - h * b)) / (2 * h) for b in basis.T])
+    assert np.linalg.norm(g) == pytest.approx(v.gradient_norm, rel=1e-5)
+    assert v.gradient_norm > 1.0  # the zou-nine guess is far from stationary on this mount
