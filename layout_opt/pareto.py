@@ -76,11 +76,13 @@ class FrontSpec:
 
     Parameters
     ----------
-    objectives : (str, str)
+    objectives : (str, str) or (str, str, str)
         Terms (``TERMS``) to minimise, or one term and a sweep variable (``n`` or ``size``) whose
-        ``values`` are swept (each point then minimises the term at that value).
+        ``values`` are swept (each point then minimises the term at that value). With three terms the
+        first is minimised over a grid of bounds on the other two.
     points : int
-        Points of the epsilon sweep including the two anchors.
+        Points of the epsilon sweep including the two anchors (three objectives: about ``points``
+        grid cells, ceil(sqrt(points)) bounds per constrained objective).
     starts : int
         Random starts per point (besides the warm start).
     weighted : int
@@ -113,8 +115,8 @@ class FrontSpec:
     def __post_init__(self) -> None:
         obj = tuple(str(o) for o in self.objectives)
         object.__setattr__(self, "objectives", obj)
-        if len(obj) != 2 or obj[0] == obj[1]:
-            raise ValueError(f"expected two different objectives, got {list(obj)}")
+        if len(obj) not in (2, 3) or len(set(obj)) != len(obj):
+            raise ValueError(f"expected two (or three) different objectives, got {list(obj)}")
         sweeps = [o for o in obj if o in SWEEPS]
         for o in obj:
             if o in SWEEP_ONLY and "size" not in obj:
@@ -124,6 +126,8 @@ class FrontSpec:
                                  f"{', '.join(SWEEPS)}")
         if len(sweeps) > 1:
             raise ValueError("at most one sweep variable (n or size)")
+        if len(obj) == 3 and (sweeps or any(o in SWEEP_ONLY for o in obj)):
+            raise ValueError("three objectives must all be terms (no n / size sweep)")
         if sweeps and not self.values:
             raise ValueError(f"a sweep over {sweeps[0]} needs values")
         if "size" in obj and "angular_error" not in obj:
@@ -357,6 +361,8 @@ def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
     """
     if spec.sweep:
         return sweep_front(problem, spec, setup=setup, options=options)
+    if len(spec.objectives) == 3:
+        return _trace3(problem, spec, setup=setup, options=options, extra_starts=extra_starts)
     _one_piece(problem)  # ValueError for several pieces (model 9, cube, symmetry)
     t_start = time.perf_counter()
     f1, f2 = spec.objectives
@@ -451,6 +457,67 @@ def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
     if collapsed:
         notes.append(f"no trade-off found: minimising {f2} alone ends where minimising {f1} does ({f2} = {hi:.9g} "
                      "at both anchors, as optimised), so the front is a single point and no epsilon sweep was run")
+    return ParetoResult(problem=problem, spec=spec, points=tuple(computed[i] for i in keep),
+                        computed=tuple(computed), time_s=time.perf_counter() - t_start, notes=tuple(notes))
+
+
+def _trace3(problem: DesignProblem, spec: FrontSpec, *, setup, options, extra_starts) -> ParetoResult:
+    """Three objectives: minimise f1 subject to f2 <= e2, f3 <= e3 on a grid between the anchors' values.
+
+    Anchors minimise each term alone (multi-start); each of f2, f3 gets k = ceil(sqrt(points)) bounds
+    from the worst anchor value to its own minimum; cells are visited row by row, each warm-started
+    from the previous solution and the anchors, plus ``starts`` random starts; infeasible cells (the
+    bounds conflict) are skipped. The non-dominated filter is the same m-dimensional one.
+    """
+    t_start = time.perf_counter()
+    f1, f2, f3 = spec.objectives
+    _one_piece(problem)
+    sc = _Scalarised(problem, (f1, f2, f3), (f1, f2, f3), setup, dict(options or {}))
+    rng = np.random.default_rng(spec.seed)
+    big = 1e30
+    fixed = []
+    for lay in extra_starts:
+        try:
+            fixed.append(sc.param.from_layout(lay))
+        except ValueError:
+            continue
+
+    def randoms(k):
+        return [sc.param.random(rng) for _ in range(k)] + fixed
+
+    computed: list[ParetoPoint] = []
+    anchors = []
+    for i, name in enumerate(spec.objectives):
+        t0 = time.perf_counter()
+        w = tuple(1.0 if j == i else 0.0 for j in range(3))
+        th, st, msg = _best_of(sc, randoms(max(1, spec.starts + 1)), w, (big, big, big))
+        if th is None:
+            raise RuntimeError(f"no feasible start minimising {name}")
+        anchors.append(th)
+        computed.append(_point(problem, sc, th, setup, f"anchor {name}", None, st, msg, t0, spec.objectives))
+    k = max(2, math.ceil(math.sqrt(spec.points)))
+    terms = [sc.term_at(th) for th in anchors]
+    grids = []
+    for name in (f2, f3):
+        lo = math.sqrt(min(t[name] for t in terms))
+        hi = math.sqrt(max(t[name] for t in terms))
+        grids.append(np.linspace(hi, lo, k + 1)[:-1] if hi > lo * (1 + 1e-9) else np.array([hi]))
+    prev = anchors[0]
+    for e2 in grids[0]:
+        for e3 in grids[1]:
+            t0 = time.perf_counter()
+            th, st, msg = _best_of(sc, [prev] + anchors + randoms(spec.starts), (1.0, 0.0, 0.0),
+                                   (big, e2**2, e3**2))
+            if th is None:
+                continue
+            prev = th
+            computed.append(_point(problem, sc, th, setup, "epsilon", float(e2), st, msg, t0, spec.objectives))
+            computed[-1] = dataclasses.replace(computed[-1], message=f"{msg}; bounds {f2} <= {e2:.6g}, "
+                                                                      f"{f3} <= {e3:.6g}")
+    vals = np.array([[p.values[c] for c in spec.objectives] for p in computed])
+    keep = non_dominated(vals)
+    notes = [f"three objectives: {len(computed)} points computed on a {len(grids[0])} x {len(grids[1])} grid of "
+             f"bounds, {len(keep)} non-dominated"]
     return ParetoResult(problem=problem, spec=spec, points=tuple(computed[i] for i in keep),
                         computed=tuple(computed), time_s=time.perf_counter() - t_start, notes=tuple(notes))
 

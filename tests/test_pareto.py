@@ -100,7 +100,7 @@ def test_rate_gdop_and_angular_error_expressions_match_numpy():
 
 
 def test_front_spec_validation():
-    with pytest.raises(ValueError, match="two different objectives"):
+    with pytest.raises(ValueError, match="different objectives"):
         FrontSpec(objectives=("gdop", "gdop"))
     with pytest.raises(ValueError, match="unknown objective"):
         FrontSpec(objectives=("gdop", "cost"))
@@ -147,7 +147,7 @@ def test_committed_cheap_fronts_regenerate(name, tmp_path, capsys):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["gdop-sensitivity-12", "angular-error-size", "gdop-worst-failure-7",
-                                  "model12-rate-gdop-12"])
+                                  "model12-rate-gdop-12", "gdop-sensitivity-worst-failure-12"])
 def test_committed_fronts_regenerate_slow(name, tmp_path, capsys):
     out = tmp_path / name
     assert main(["pareto", str(PROBLEMS / f"{name}.yaml"), "--out", str(out)]) == 0
@@ -170,6 +170,8 @@ def test_committed_fronts_are_non_dominated_and_monotone():
         cols = data["columns"]
         v = np.array([[p[c] for c in cols] for p in data["front"]], dtype=float)
         assert len(non_dominated(v)) == len(v), d.name
+        if len(cols) > 2:
+            continue  # three objectives: no monotone order
         v = v[np.argsort(v[:, 0])]
         assert np.all(np.diff(v[:, 0]) > 0) and np.all(np.diff(v[:, 1]) < 0), d.name  # a strict trade-off
         rows = _read_csv(d / "front.csv")
@@ -192,3 +194,16 @@ def test_where_the_paper_layout_sits_on_the_sensitivity_front():
     problem, spec, setup, refs, _, _ = load_pareto_problem(PROBLEMS / "gdop-sensitivity-12.yaml")
     vals = term_values(problem, load_layout(ROOT / "problems/layouts/paper-spherical-12.yaml"), setup)
     assert vals["sensitivity"] == pytest.approx(se, rel=1e-8)
+
+
+def test_three_objective_front_respects_both_bounds_and_is_non_dominated():
+    prob = DesignProblem(name="t3", n=7, size=0.035, units="single", axes="tangent", model="6")
+    setup = _sens_setup()
+    spec = FrontSpec(objectives=("gdop", "sensitivity", "worst_failure_gdop"), points=4, starts=0, seed=1)
+    res = trace_front(prob, spec, setup=setup)
+    v = np.array([[p.values[c] for c in spec.objectives] for p in res.points])
+    assert len(non_dominated(v)) == len(v) >= 2
+    for p in res.computed:
+        if p.method == "epsilon":  # the message records both bounds; the sensitivity one is exact
+            e2 = float(p.message.split("sensitivity <= ")[1].split(",")[0])
+            assert p.values["sensitivity"] <= e2 * (1 + 1e-6)

@@ -4,6 +4,7 @@ The problem YAML carries a ``pareto:`` section (read here, the rest goes to the 
 
     pareto:
       objectives: [gdop, sensitivity]   # minimise both: the first subject to sweeps of bounds on the second
+                                        # (a third term: a grid of bounds on the second and third)
       points: 15                        # epsilon points including the two anchors
       starts: 2                         # random starts per point besides the warm start
       weighted: 0                       # weighted-sum seeding points
@@ -45,7 +46,7 @@ DIGITS = 9
 class ParetoSection(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    objectives: list[str] = Field(min_length=2, max_length=2)
+    objectives: list[str] = Field(min_length=2, max_length=3)
     points: int = Field(default=15, ge=2)
     starts: int = Field(default=2, ge=0)
     weighted: int = Field(default=0, ge=0)
@@ -232,7 +233,7 @@ def write_front(out: Path, result: ParetoResult, data: dict) -> None:
         refs = [r for r in data["references"] if r.get("indices")]
         title = (f"{prob.name}: N = {prob.n} {prob.units} ({prob.axes} axes), a = {prob.size * 1e3:g} mm, "
                  f"model {prob.model}")
-        fig = front_figure((cols[0], cols[1]), data["front"], data["computed"], references=refs,
+        fig = front_figure(tuple(cols), data["front"], data["computed"], references=refs,
                            bounds=data["bounds"], bound_curve=curve, title=title)
         save_figure(fig, tmp / "front.png")
         if result.points:

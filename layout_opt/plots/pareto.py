@@ -28,17 +28,18 @@ def _label(name: str) -> str:
     return _LABELS.get(name, name)
 
 
-def front_figure(columns: tuple[str, str], front: list[dict], computed: list[dict], *, references: list[dict],
+def front_figure(columns: tuple[str, ...], front: list[dict], computed: list[dict], *, references: list[dict],
                  bounds: dict[str, float], bound_curve: tuple[np.ndarray, np.ndarray] | None = None,
                  title: str = "") -> Figure:
-    """The front (x = columns[1], y = columns[0]).
+    """The front (x = columns[1], y = columns[0]; a third objective, if any, as the colour).
 
     ``front`` / ``computed``: dicts with the two columns (non-dominated / all computed points);
     ``references``: dicts with the columns, ``name`` and ``status`` (labelled, guesses flagged);
     ``bounds``: closed-form bound per column name (drawn as lines); ``bound_curve``: (x, y) of a bound
     depending on the swept variable.
     """
-    ycol, xcol = columns
+    ycol, xcol = columns[0], columns[1]
+    zcol = columns[2] if len(columns) > 2 else None
     scale = {c: (1e3 if c == "size" else 1.0) for c in columns}
     fig = new_figure(8.0, 5.6)
     ax = fig.add_subplot(1, 1, 1)
@@ -50,7 +51,13 @@ def front_figure(columns: tuple[str, str], front: list[dict], computed: list[dic
         x, y = xy(computed)
         ax.scatter(x, y, s=18, facecolors="none", edgecolors="0.6", label="computed (dominated or duplicate)",
                    zorder=2)
-    if front:
+    if front and zcol is not None:
+        x, y = xy(front)
+        z = np.array([r[zcol] for r in front])
+        sc = ax.scatter(x, y, c=z, cmap="viridis", s=40, zorder=5, edgecolors="k", linewidths=0.4,
+                        label="non-dominated points (colour: third objective)")
+        fig.colorbar(sc, ax=ax, label=_label(zcol))
+    elif front:
         x, y = xy(front)
         order = np.argsort(x)
         ax.plot(x[order], y[order], "-o", color="tab:blue", ms=5, lw=1.5, label="non-dominated front", zorder=5)
@@ -68,6 +75,8 @@ def front_figure(columns: tuple[str, str], front: list[dict], computed: list[dic
         tag = {"documented": "paper, documented", "guess": "GUESS", "reconstruction": "reconstruction"}.get(st, st)
         if r.get("on_mount") is False:
             tag += "; not on this mount"
+        if zcol is not None and r.get(zcol) is not None:
+            tag += f"; {zcol} {r[zcol]:.4g}"
         ax.scatter([r[xcol] * scale[xcol]], [r[ycol] * scale[ycol]], marker=markers[k % len(markers)], s=110,
                    zorder=4, label=f"{r['name']} ({tag})", edgecolors="k", linewidths=0.6)
     for c, b in bounds.items():
