@@ -235,9 +235,9 @@ def piece_for_layout(problem: DesignProblem, layout: Layout) -> SubProblem:
     Delegates to the optimiser's own mapping (the one its ``references`` use), so the verifier and the
     optimiser agree on every mount; raises ValueError (why) when the layout does not fit.
     """
-    from .optimize import _piece_of  # the optimiser's layout -> piece mapping (all mounts)
+    from .optimize import piece_of_layout  # the optimiser's layout -> piece mapping (all mounts)
 
-    return _piece_of(problem, layout)
+    return piece_of_layout(problem, layout)
 
 
 @functools.lru_cache(maxsize=32)

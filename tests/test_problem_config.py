@@ -44,7 +44,7 @@ def _err(change: dict, *, drop: tuple = ()) -> str:
 CASES = [
     ({"colour": "red"}, "prob.yaml: colour: unknown key (allowed: name, description, n, size, mount, half_width, "
                         "height, sites, symmetry, min_separation, keep_out, max_per_face, max_pieces, units, axes, "
-                        "model, objective, constraints, certify_tol, references, solver, sensitivity)"),
+                        "model, objective, constraints, certify_tol, references, solver, sensitivity, pareto)"),
     ({"n": 11}, "prob.yaml: n: n = 11 is not a multiple of the unit size 2 (units: dual)"),
     ({"n": 10, "units": "triaxial", "axes": "free", "model": "6"},
      "prob.yaml: n: n = 10 is not a multiple of the unit size 3 (units: triaxial)"),

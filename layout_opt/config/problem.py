@@ -168,7 +168,8 @@ class ProblemFile(BaseModel):
     certify_tol: Any = 1e-6
     references: list[str] = Field(default_factory=list)
     solver: SolverSpec = Field(default_factory=SolverSpec)
-    sensitivity: dict[str, Any] | None = None  # read and validated by `layout-opt sensitivity`, not here
+    sensitivity: dict[str, Any] | None = None  # validated below (the section `layout-opt sensitivity` reads)
+    pareto: dict[str, Any] | None = None  # read and validated by `layout-opt pareto`
 
     @field_validator("name", mode="before")
     @classmethod
@@ -246,7 +247,7 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
     if spec.sensitivity is not None:  # the same section `layout-opt sensitivity` reads, validated the same way
         from .sensitivity import sensitivity_from_mapping
 
-        sens_json = sensitivity_from_mapping(spec.sensitivity, file=file).model_dump_json()
+        sens_json = sensitivity_from_mapping(spec.sensitivity, file=file).model_dump_json(exclude_none=True)
     iso = [c.isolable for c in spec.constraints if c.isolable is not None]
     if len(iso) > 1:
         raise InputError("at most one isolable constraint", file=file, key="constraints")

@@ -213,7 +213,7 @@ class SphereParameterisation:
         if np.max(np.abs(pos - layout.positions)) > tol * self.size:
             raise ValueError(f"consecutive groups of {m} sensors do not share a point ({self.units} units)")
         cos = np.abs(np.einsum("ij,ij->i", ax, layout.axes))
-        if np.min(cos) < 1 - tol:
+        if not np.all(np.isfinite(ax)) or np.min(cos) < 1 - tol:
             bad = int(np.argmin(cos))
             raise ValueError(
                 f"sensor {layout.names[bad]}'s axis is not reproduced by {self.units} units with "

@@ -24,6 +24,7 @@ from .solvers import SOLVERS, check_options, get_solver, solver_versions
 __all__ = [
     "optimize",
     "stationarity",
+    "piece_of_layout",
     "Stationarity",
     "OptimizeResult",
     "StartResult",
@@ -198,7 +199,7 @@ class Stationarity:
     indices: dict
 
 
-def _piece_of(problem: DesignProblem, layout: Layout) -> SubProblem:
+def piece_of_layout(problem: DesignProblem, layout: Layout) -> SubProblem:
     from ..geometry.model9 import Model9SinglePattern
     from ..geometry.mounts import CubeParameterisation
 
@@ -230,7 +231,7 @@ def stationarity(problem: DesignProblem, layout: Layout) -> Stationarity:
     Raises ValueError if the layout does not fit the problem's parameterisation (wrong N, units,
     not on the sphere, or - for model 9 - a unit off the face points).
     """
-    piece = _piece_of(problem, layout)
+    piece = piece_of_layout(problem, layout)
     theta = piece.param.from_layout(layout)
     pt = piece_point(problem, piece, theta)
     compiled = problem.compile(piece)
