@@ -92,3 +92,25 @@ def test_bad_objective_configuration(kw, message):
     with pytest.raises(InputError) as exc:
         _problem(**kw)
     assert str(exc.value) == message
+
+
+def test_sensitivity_section_from_yaml_with_sinusoid_compiles(tmp_path):
+    """A section with the default (sinusoidal) excitation and optional keys left out round-trips through the
+    hashable JSON the compiled problem rebuilds its setup from."""
+    import yaml
+
+    from layout_opt.config.problem import load_problem
+
+    f = tmp_path / "p.yaml"
+    data = yaml.safe_load(open("problems/sensitivity-paper.yaml"))
+    data.update(model="6", objective={"weighted": {"gdop": 1.0, "sensitivity": 10.0}})
+    f.write_text(yaml.safe_dump(data))
+    prob, _ = load_problem(f)
+    piece = prob.subproblems()[0]
+    theta = piece.param.normalise(piece.param.random(np.random.default_rng(0)))
+    lay = piece.param.layout(theta)
+    tv = prob.term_values(lay)
+    from layout_opt.model import evaluate_model
+
+    g2 = evaluate_model(lay, "6").indices.gdop ** 2
+    assert prob.compile(piece).value(theta) == pytest.approx(g2 + 10.0 * tv["sensitivity"] ** 2, rel=1e-9)
