@@ -4,6 +4,7 @@ isolability constraint, wired from the problem YAML into the compiled CasADi pro
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -102,7 +103,7 @@ def test_sensitivity_section_from_yaml_with_sinusoid_compiles(tmp_path):
     from layout_opt.config.problem import load_problem
 
     f = tmp_path / "p.yaml"
-    data = yaml.safe_load(open("problems/sensitivity-paper.yaml"))
+    data = yaml.safe_load((Path(__file__).resolve().parents[1] / "problems" / "sensitivity-paper.yaml").read_text())
     data.update(model="6", objective={"weighted": {"gdop": 1.0, "sensitivity": 10.0}})
     f.write_text(yaml.safe_dump(data))
     prob, _ = load_problem(f)
