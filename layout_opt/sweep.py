@@ -194,6 +194,9 @@ def run_task(task: SweepTask) -> SweepRow:
         statuses[s.status] = statuses.get(s.status, 0) + 1
     facts = res.facts
     norm = facts.get("indices_normalised_by_bounding_radius", {}).get("gdop", inf)
+    from .symbolic import compile_problem
+
+    compile_problem.cache_clear()  # tasks share no compiled problem, and each holds ~40-60 MB of CasADi functions
     return SweepRow(
         index=task.index, family=task.family, name=prob.name, n=prob.n, mount=prob.mount, units=prob.units,
         axes=prob.axes, model=prob.model, symmetry=prob.symmetry, objective=prob.objective_name, best=val,

@@ -137,8 +137,8 @@ class CompiledProblem:
     n_params : int
     fg : casadi.Function
         theta -> (objective, gradient (n_params,)).
-    hess : casadi.Function
-        theta -> Hessian of the objective (n_params x n_params).
+    hess : casadi.Function (property)
+        theta -> Hessian of the objective (n_params x n_params), built on first use.
     cons : casadi.Function or None
         theta -> (c (m,), dc/dtheta (m x n_params)); feasible where c <= 0.
     traces : casadi.Function
@@ -150,7 +150,6 @@ class CompiledProblem:
 
     n_params: int
     fg: Any
-    hess: Any
     cons: Any
     traces: Any
     qtq_eig: Any
@@ -164,6 +163,18 @@ class CompiledProblem:
     def value_grad(self, theta: np.ndarray) -> tuple[float, np.ndarray]:
         f, g = self.fg(theta)
         return float(f), np.asarray(g, dtype=float).ravel()
+
+    @property
+    def hess(self):
+        """theta -> Hessian of the objective, built on first use (the symbolic Hessian is most of the
+        compile time, and gradient-only solvers never need it)."""
+        h = self.solvers.get("_hessian")
+        if h is None:
+            import casadi as ca
+
+            expr, _ = ca.hessian(self.nlp["f"], self.nlp["x"])
+            h = self.solvers["_hessian"] = ca.Function("hessian_f", [self.nlp["x"]], [expr])
+        return h
 
     def hessian(self, theta: np.ndarray) -> np.ndarray:
         return np.asarray(self.hess(theta), dtype=float)
@@ -205,9 +216,7 @@ def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
         tr.update(extra_term_traces(x, u, model, param.size, names, need))
     f = sum((w * tr[name] for name, w in objective), ca.SX(0))
     grad = ca.gradient(f, theta)
-    hess, _ = ca.hessian(f, theta)
     fg = ca.Function("fg", [theta], [f, grad])
-    hf = ca.Function("hessian_f", [theta], [hess])
     traces = ca.Function("traces", [theta], [ca.vertcat(*[tr[k] for k in INDEX_NAMES])])
     qtq = tr["qtq"] if tr["qtq"] is not None else ca.SX(1, 1)
     qtq_f = ca.Function("qtq", [theta], [qtq])
@@ -221,7 +230,7 @@ def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
     n_cons = int(g.shape[0])
     cons = ca.Function("cons", [theta], [g, ca.jacobian(g, theta)]) if n_cons else None
     return CompiledProblem(
-        n_params=param.n_params, fg=fg, hess=hf, cons=cons, traces=traces, qtq_eig=qtq_f,
+        n_params=param.n_params, fg=fg, cons=cons, traces=traces, qtq_eig=qtq_f,
         nlp={"x": theta, "f": f, "g": g}, n_cons=n_cons,
     )
 

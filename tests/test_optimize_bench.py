@@ -22,7 +22,8 @@ def test_baseline_objective_matches_the_model():
 def test_benchmark_quick_smoke():
     out = run_optimizer_benchmark(quick=True)
     assert out["starts"] == 3
-    assert set(out["methods"]) == {"ipopt", "nlopt:LD_SLSQP", "scipy:SLSQP-fd"}
+    assert set(out["methods"]) == {"ipopt", "nlopt:LD_SLSQP", "nlopt:LD_LBFGS", "scipy:SLSQP-fd"}
+    assert out["fastest_method"] in ("ipopt", "nlopt:LD_SLSQP", "nlopt:LD_LBFGS")
     for m in out["methods"].values():
         assert m["time_s"] > 0 and 0 <= m["successes"] <= 3
         assert m["best"] >= out["target_gdop"] - 1e-9

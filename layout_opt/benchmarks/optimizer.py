@@ -5,13 +5,17 @@ method: start k is ``SphereParameterisation.random(default_rng(start_seeds(seed,
 points :func:`layout_opt.optimize.optimize` itself starts from):
 
 * IPOPT through CasADi with the exact Hessian,
-* NLopt LD_SLSQP with exact gradients from the compiled CasADi function,
+* NLopt LD_SLSQP and LD_LBFGS with exact gradients from the compiled CasADi function (model 6 is
+  unconstrained on the chart-free parameterisation, so a quasi-Newton method without a QP applies),
 * baseline: ``scipy.optimize.minimize(method="SLSQP")`` with finite-difference gradients of a numpy
   objective tr (J^T J)^-1 on the same parameterisation, the same box.
 
 A start succeeds when its GDOP is within 1e-6 of the bound sqrt(18/N). Times are wall-clock, one
-process, compile time of the CasADi functions reported separately and included in the totals
-(the cache is cleared first). No assertion is made on them anywhere (machines differ).
+process. ``time_s`` is a cold start: the CasADi compile (and IPOPT's solver object) is included, the cache
+cleared first; ``warm_time_s`` repeats the run with the compiled functions cached (what every further
+run of the same problem costs). The headline ratio ``optimizer_speedup_vs_scipy_fd`` uses the cold time
+of the fastest exact-derivative method whose success rate is at least the baseline's.
+No assertion is made on them anywhere (machines differ).
 """
 
 from __future__ import annotations
@@ -81,15 +85,20 @@ def run_optimizer_benchmark(*, starts: int = 20, seed: int = 0, quick: bool = Fa
     out: dict = {"problem": problem.name, "starts": starts, "seed": seed, "target_gdop": target,
                  "success_tol": _TOL, "versions": solver_versions(), "methods": {}}
 
-    for solver in ("ipopt", "nlopt:LD_SLSQP"):
+    exact = ("ipopt", "nlopt:LD_SLSQP", "nlopt:LD_LBFGS")
+    for solver in exact:
         compile_problem.cache_clear()  # cold start: compile and the IPOPT solver object included
         t0 = time.perf_counter()
         res = optimize(problem, solver=solver, starts=starts, seed=seed)
         total = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        optimize(problem, solver=solver, starts=starts, seed=seed)
+        warm = time.perf_counter() - t0
         vals = [s.objective for s in res.starts]
         ok = sum(abs(v - target) <= _TOL for v in vals)
         out["methods"][solver] = {
             "time_s": total,
+            "warm_time_s": warm,
             "solve_time_s": sum(s.time_s for s in res.starts),
             "successes": ok,
             "success_rate": ok / starts,
@@ -115,8 +124,13 @@ def run_optimizer_benchmark(*, starts: int = 20, seed: int = 0, quick: bool = Fa
         "time_s": total, "successes": ok, "success_rate": ok / starts, "best": min(vals), "evaluations": nfev,
         "derivatives": "2-point finite differences (scipy default)",
     }
-    fastest = min(out["methods"]["ipopt"]["time_s"], out["methods"]["nlopt:LD_SLSQP"]["time_s"])
-    out["optimizer_speedup_vs_scipy_fd"] = total / fastest
+    base_rate = out["methods"]["scipy:SLSQP-fd"]["success_rate"]
+    eligible = [m for m in exact if out["methods"][m]["success_rate"] >= base_rate] or list(exact)
+    fastest = min(eligible, key=lambda m: out["methods"][m]["time_s"])
+    out["fastest_method"] = fastest
+    out["optimizer_speedup_vs_scipy_fd"] = total / out["methods"][fastest]["time_s"]
+    out["optimizer_speedup_vs_scipy_fd_warm"] = total / out["methods"][fastest]["warm_time_s"]
+    out["optimizer_speedup_slsqp_vs_scipy_fd"] = total / out["methods"]["nlopt:LD_SLSQP"]["time_s"]
 
     if not quick:
         p9 = DesignProblem(name="paper-sphere-dual-12", n=12, size=0.035, units="dual", axes="tangent", model="9")

@@ -38,7 +38,9 @@ ITEMS = ("indices", "optimizer", "sweep", "mc")
 # OpenBLAS spinning against other processes made scipy's SLSQP ~10x slower per evaluation (measured:
 # 1.3 ms vs 0.13 ms at load 5), which would inflate the baseline and every ratio against it.
 BLAS_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
-_METHODS = (("ipopt", "ipopt"), ("nlopt:LD_SLSQP", "nlopt_slsqp"), ("scipy:SLSQP-fd", "scipy_slsqp_fd"))
+_METHODS = (("ipopt", "ipopt"), ("nlopt:LD_SLSQP", "nlopt_slsqp"), ("nlopt:LD_LBFGS", "nlopt_lbfgs"),
+            ("scipy:SLSQP-fd", "scipy_slsqp_fd"))
+_EXACT = ("ipopt", "nlopt:LD_SLSQP", "nlopt:LD_LBFGS")
 
 
 # -- items 2 and 4: repeated runs of the existing benchmarks ---------------------------------------------
@@ -50,8 +52,9 @@ def _spread(values) -> dict:
 def optimizer_item(*, quick: bool = False, repeats: int | None = None) -> dict:
     """``run_optimizer_benchmark`` ``repeats`` times (default 5; quick: 2 runs of 3 starts, model 9 kept).
 
-    The ratio is median(scipy FD time) / min(median IPOPT time, median NLopt time); its spread is the
-    min/max of the per-run ratios. ``speedup_warm`` leaves out compilation (sum of per-start solve times).
+    The ratio is median(scipy FD time) / median time of the fastest exact-derivative method (IPOPT, NLopt
+    SLSQP, NLopt LBFGS) whose success rate is at least the baseline's, cold (compile included); its spread is
+    the min/max of the per-run ratios. ``speedup_warm`` uses that method's warm time (functions compiled).
     """
     from .optimizer import run_optimizer_benchmark
 
@@ -64,6 +67,7 @@ def optimizer_item(*, quick: bool = False, repeats: int | None = None) -> dict:
         methods[key] = {
             "time": timing_summary([m["time_s"] for m in rs]),
             "solve_time": timing_summary([m.get("solve_time_s", m["time_s"]) for m in rs]),
+            "warm_time": timing_summary([m.get("warm_time_s", m["time_s"]) for m in rs]),
             "success_rate": rs[0]["success_rate"],
             "successes": [m["successes"] for m in rs],
             "success_rate_constant": len({m["successes"] for m in rs}) == 1,
@@ -72,9 +76,11 @@ def optimizer_item(*, quick: bool = False, repeats: int | None = None) -> dict:
             "derivatives": rs[0]["derivatives"],
         }
     base = methods["scipy:SLSQP-fd"]["time"]["median_s"]
-    fastest = min(methods["ipopt"]["time"]["median_s"], methods["nlopt:LD_SLSQP"]["time"]["median_s"])
-    fastest_warm = min(methods["ipopt"]["solve_time"]["median_s"],
-                       methods["nlopt:LD_SLSQP"]["solve_time"]["median_s"])
+    rate = methods["scipy:SLSQP-fd"]["success_rate"]
+    eligible = [k for k in _EXACT if methods[k]["success_rate"] >= rate] or list(_EXACT)
+    best_key = min(eligible, key=lambda k: methods[k]["time"]["median_s"])
+    fastest = methods[best_key]["time"]["median_s"]
+    fastest_warm = methods[best_key]["warm_time"]["median_s"]
     m9 = [r["model9"] for r in runs]
     return {
         "problem": runs[0]["problem"], "starts": starts, "repeats": repeats, "seed": runs[0]["seed"],
@@ -83,8 +89,7 @@ def optimizer_item(*, quick: bool = False, repeats: int | None = None) -> dict:
         "optimizer_speedup_vs_scipy_fd": base / fastest,
         "speedup_per_run": _spread([r["optimizer_speedup_vs_scipy_fd"] for r in runs]),
         "speedup_warm": base / fastest_warm,
-        "fastest": "ipopt" if methods["ipopt"]["time"]["median_s"] <= methods["nlopt:LD_SLSQP"]["time"][
-            "median_s"] else "nlopt:LD_SLSQP",
+        "fastest": best_key,
         "model9": {"problem": m9[0]["problem"], "solver": m9[0]["solver"],
                    "time": timing_summary([m["time_s"] for m in m9]),
                    "successes": m9[0]["successes"], "certified": all(m["certified"] for m in m9)},
@@ -390,7 +395,8 @@ def render_table(d: dict) -> str:
                      f"({mm['derivatives']})")
     lines.append(f"   optimizer_speedup_vs_scipy_fd = {d['optimizer_speedup_vs_scipy_fd']:.3g} "
                  f"[{d['optimizer_speedup_vs_scipy_fd_min']:.3g}-{d['optimizer_speedup_vs_scipy_fd_max']:.3g}] "
-                 f"(target {opt['target_speedup']:g}; without compile {d['optimizer_speedup_vs_scipy_fd_warm']:.3g})")
+                 f"(target {opt['target_speedup']:g}; warm, functions compiled: "
+                 f"{d['optimizer_speedup_vs_scipy_fd_warm']:.3g})")
     lines.append(f"   model 9 ({opt['model9']['problem']}, ipopt): {_ts(opt['model9']['time'])}, "
                  f"certified {_fmt(opt['model9']['certified'])}")
     lines.append("")
