@@ -6,7 +6,7 @@
     description: ...             # optional free text
     n: 12                        # number of single-axis accelerometers (sensing axes)
     size: 0.035                  # a [m]
-    mount: sphere                # sphere (this version)
+    mount: sphere                # sphere | cube | plane | cylinder | sites (see below)
     units: dual                  # single | dual | triaxial
     axes: tangent                # free | tangent | aligned
     model: "9"                   # "6" | "9" | "11" | "12" (an integer is accepted too)
