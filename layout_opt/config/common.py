@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -11,7 +12,16 @@ from pydantic import BaseModel, ValidationError
 
 from ..errors import InputError, format_key_path
 
-__all__ = ["read_yaml_mapping", "validate_model", "as_vector3", "as_positive", "as_nonnegative"]
+__all__ = ["read_yaml_mapping", "validate_model", "as_vector3", "as_positive", "as_nonnegative", "as_file_name"]
+
+_FILE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
+
+
+def as_file_name(value: Any) -> str:
+    """A name used in file names (layouts, results directories); ValueError with the expectation otherwise."""
+    if not isinstance(value, str) or not _FILE_NAME.match(value):
+        raise ValueError(f"expected a file-name-safe string (letters, digits, '_', '.', '+', '-'), got {value!r}")
+    return value
 
 
 def read_yaml_mapping(path: str | Path, *, what: str) -> dict[str, Any]:

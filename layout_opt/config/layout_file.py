@@ -17,7 +17,6 @@ Axes are normalised on load. Every error is one line: file, key path, what was e
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 from typing import Any
 
@@ -25,12 +24,11 @@ from pydantic import BaseModel, ConfigDict, field_validator, model_validator
 
 from ..errors import InputError
 from ..model.layout import Layout
-from .common import as_positive, as_vector3, read_yaml_mapping, validate_model
+from .common import as_file_name, as_positive, as_vector3, read_yaml_mapping, validate_model
 
 __all__ = ["LayoutFile", "load_layout", "layout_from_mapping", "STATUSES"]
 
 STATUSES = ("documented", "reconstruction", "guess", "derived", "optimised")
-_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 
 
 class AccelerometerEntry(BaseModel):
@@ -75,11 +73,7 @@ class LayoutFile(BaseModel):
     @field_validator("name", mode="before")
     @classmethod
     def _name(cls, v: Any) -> str:
-        if not isinstance(v, str) or not _NAME.match(v):
-            raise ValueError(
-                f"expected a file-name-safe string (letters, digits, '_', '.', '+', '-'), got {v!r}"
-            )
-        return v
+        return as_file_name(v)
 
     @field_validator("size", mode="before")
     @classmethod

@@ -35,7 +35,6 @@ error is one :class:`~layout_opt.errors.InputError` line: file, key path, what w
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 from typing import Any, Literal
 
@@ -43,11 +42,10 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 
 from ..errors import InputError
 from ..problem import DesignProblem, ProblemError
-from .common import as_nonnegative, as_positive, as_vector3, read_yaml_mapping, validate_model
+from .common import as_file_name, as_nonnegative, as_positive, as_vector3, read_yaml_mapping, validate_model
 
 __all__ = ["ProblemFile", "SolverSpec", "load_problem", "load_problem_file", "problem_from_mapping"]
 
-_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 Term = Literal["p_gdop", "w_gdop", "gdop", "sensitivity", "worst_failure_gdop"]
 
 
@@ -174,11 +172,7 @@ class ProblemFile(BaseModel):
     @field_validator("name", mode="before")
     @classmethod
     def _name(cls, v: Any) -> str:
-        if not isinstance(v, str) or not _NAME.match(v):
-            raise ValueError(
-                f"expected a file-name-safe string (letters, digits, '_', '.', '+', '-'), got {v!r}"
-            )
-        return v
+        return as_file_name(v)
 
     @field_validator("size", mode="before")
     @classmethod

@@ -42,7 +42,7 @@ import numpy as np
 
 from ..model import Layout
 from .sphere import BOX
-from .symmetry import PointGroup, _candidate_directions, _dedupe, _perp, _special_frames, point_group
+from .symmetry import PointGroup, candidate_units, point_group
 from .units import UNIT_SIZES, check_units
 
 __all__ = ["OrbitType", "orbit_types", "orbit_combinations", "SymmetricParameterisation", "symmetric_counts"]
@@ -143,40 +143,7 @@ def _cayley_frame(ca, omega, u0_rows: np.ndarray) -> list:
 def _candidates(group: PointGroup, units: str, tangent: bool, aligned: bool,
                 rng) -> list[tuple[np.ndarray, np.ndarray]]:
     """Candidate representative units (point, axes rows k x 3) at special points with special axes."""
-    cand = _candidate_directions(group)
-    generic = rng.normal(size=3)
-    points = [generic / np.linalg.norm(generic)]
-    for a in cand["axes"]:
-        points += [a, -a]
-    for nrm in cand["normals"]:
-        points.append(_perp(nrm, rng))
-    k = UNIT_SIZES[units]
-    out = []
-    for p in points:
-        if aligned:
-            out.append((p, np.eye(3)))
-            continue
-        dirs = [rng.normal(size=3), p, *cand["axes"], *cand["normals"]]
-        dirs += [_perp(nrm, rng) for nrm in cand["normals"]] + [_perp(c, rng) for c in cand["c2"]]
-        dirs += [np.cross(p, d) for d in cand["axes"] + cand["normals"]] + [_perp(p, rng)]
-        dirs = _dedupe([d / np.linalg.norm(d) for d in dirs if np.linalg.norm(d) > 1e-9])
-        if tangent:
-            dirs = [d for d in dirs if abs(d @ p) < 1e-9]
-        if k == 1:
-            out += [(p, d[None, :]) for d in dirs]
-        elif k == 2:
-            for d in dirs:
-                e = np.cross(p, d) if abs(d @ p) < 1e-9 else _perp(d, rng)
-                e /= np.linalg.norm(e)
-                for ang in (0.0, math.pi / 4, 0.3):
-                    u1 = math.cos(ang) * d + math.sin(ang) * e
-                    u2 = np.cross(p, u1) if tangent or abs(u1 @ p) < 1e-9 else np.cross(u1, e)
-                    if np.linalg.norm(u2) > 1e-9:
-                        out.append((p, np.array([u1, u2 / np.linalg.norm(u2)])))
-        else:
-            for frame in _special_frames(group, cand, dirs) + [[d, _perp(d, rng)] for d in dirs]:
-                out.append((p, np.array([frame[0], frame[1], np.cross(frame[0], frame[1])])))
-    return out
+    return candidate_units(group, units, tangent=tangent, aligned=aligned, rng=rng)
 
 
 @functools.lru_cache(maxsize=64)

@@ -35,6 +35,7 @@ __all__ = [
     "achievable_orbit_sizes",
     "possible_counts",
     "orbit_layout",
+    "candidate_units",
 ]
 
 _TOL = 1e-9
@@ -301,11 +302,18 @@ def achievable_orbit_sizes(group: PointGroup, units: str = "single", *, tangent:
     return list(_achievable(group.name, units, tangent, seed))
 
 
-@functools.lru_cache(maxsize=64)
-def _achievable(name: str, units: str, tangent: bool, seed: int) -> tuple[int, ...]:
+def candidate_units(group: PointGroup, units: str, *, tangent: bool = False, aligned: bool = False,
+                    rng: np.random.Generator, one_per_orbit: bool = False) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Candidate units (point on the unit sphere, axes rows k x 3) that can have a non-trivial stabiliser.
 
-    group = point_group(name)
-    rng = np.random.default_rng(seed)
+    A non-trivial stabiliser needs the point on a rotation axis or a mirror plane, and the unit's set of
+    axis lines mapped onto itself. The candidates are: a generic point and the special points (rotation
+    axes, generic points of mirror planes) - with ``one_per_orbit`` only one point of each orbit, since
+    the stabilisers of one orbit are conjugate -; at each, axes that are generic, radial, along rotation
+    axes or mirror normals, in mirror planes, perpendicular to two-fold axes, and the tangent projections
+    of these; for dual units pairs at 0, 45 and a generic angle; for triads the frames of
+    :func:`_special_frames`; ``aligned`` triads are the body axes. ``tangent`` keeps tangent axes only.
+    """
     cand = _candidate_directions(group)
     generic = rng.normal(size=3)
     points = [generic / np.linalg.norm(generic)]
@@ -313,14 +321,18 @@ def _achievable(name: str, units: str, tangent: bool, seed: int) -> tuple[int, .
         points += [a, -a]
     for nrm in cand["normals"]:
         points.append(_perp(nrm, rng))
-    # one representative per orbit of points: the sizes depend on the point only up to the group
-    reps: list[np.ndarray] = []
-    for p in points:
-        if not any(np.min(np.linalg.norm(group.matrices @ q - p, axis=1)) < 1e-9 for q in reps):
-            reps.append(p)
-    sizes: set[int] = set()
+    if one_per_orbit:
+        reps: list[np.ndarray] = []
+        for p in points:
+            if not any(np.min(np.linalg.norm(group.matrices @ q - p, axis=1)) < 1e-9 for q in reps):
+                reps.append(p)
+        points = reps
     k = {"single": 1, "dual": 2, "triaxial": 3}[units]
-    for p in reps:
+    out: list[tuple[np.ndarray, np.ndarray]] = []
+    for p in points:
+        if aligned:
+            out.append((p, np.eye(3)))
+            continue
         dirs = [rng.normal(size=3), p, *cand["axes"], *cand["normals"]]
         dirs += [_perp(nrm, rng) for nrm in cand["normals"]] + [_perp(c, rng) for c in cand["c2"]]
         dirs += [np.cross(p, d) for d in cand["axes"] + cand["normals"]] + [_perp(p, rng)]
@@ -328,7 +340,7 @@ def _achievable(name: str, units: str, tangent: bool, seed: int) -> tuple[int, .
         if tangent:
             dirs = [d for d in dirs if abs(d @ p) < 1e-9]
         if k == 1:
-            sizes.update(orbit_size(group, p, [d]) for d in dirs)
+            out += [(p, d[None, :]) for d in dirs]
         elif k == 2:
             for d in dirs:
                 e = np.cross(p, d) if abs(d @ p) < 1e-9 else _perp(d, rng)
@@ -337,12 +349,18 @@ def _achievable(name: str, units: str, tangent: bool, seed: int) -> tuple[int, .
                     u1 = math.cos(ang) * d + math.sin(ang) * e
                     u2 = np.cross(p, u1) if tangent or abs(u1 @ p) < 1e-9 else np.cross(u1, e)
                     if np.linalg.norm(u2) > 1e-9:
-                        sizes.add(orbit_size(group, p, [u1, u2 / np.linalg.norm(u2)]))
+                        out.append((p, np.array([u1, u2 / np.linalg.norm(u2)])))
         else:
             for frame in _special_frames(group, cand, dirs) + [[d, _perp(d, rng)] for d in dirs]:
-                f = [frame[0], frame[1], np.cross(frame[0], frame[1])]
-                sizes.add(orbit_size(group, p, f))
-    return tuple(sorted(sizes))
+                out.append((p, np.array([frame[0], frame[1], np.cross(frame[0], frame[1])])))
+    return out
+
+
+@functools.lru_cache(maxsize=64)
+def _achievable(name: str, units: str, tangent: bool, seed: int) -> tuple[int, ...]:
+    group = point_group(name)
+    cands = candidate_units(group, units, tangent=tangent, rng=np.random.default_rng(seed), one_per_orbit=True)
+    return tuple(sorted({orbit_size(group, p, u) for p, u in cands}))
 
 
 def possible_counts(group: PointGroup, units: str, *, n_max: int, tangent: bool = False) -> list[int]:
