@@ -91,10 +91,10 @@ def test_isolability_matches_parity_analysis(model):
     np.testing.assert_allclose(np.array(cos2).ravel(), par.cos[pairs[:, 0], pairs[:, 1]] ** 2, atol=1e-10)
     np.testing.assert_allclose(np.array(pdiag).ravel(), par.norms**2, atol=1e-12)
     _, _, lse, mx = isolability_function(n, model, beta=40.0)(lay.positions, lay.axes, lay.size)
-    assert float(mx) == pytest.approx(float(np.max(cos2)), abs=1e-15)
+    assert float(mx) == pytest.approx(float(np.max(np.array(cos2))), abs=1e-15)
     assert float(mx) <= float(lse) <= float(mx) + math.log(len(pairs)) / 40.0
     # min angle from the constraint vector equals the analysis' min angle
-    min_angle = math.degrees(math.acos(math.sqrt(float(np.max(cos2)))))
+    min_angle = math.degrees(math.acos(math.sqrt(float(np.max(np.array(cos2))))))
     assert min_angle == pytest.approx(par.min_angle_deg, abs=1e-6)
 
 
