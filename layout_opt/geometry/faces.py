@@ -81,8 +81,25 @@ def _six(layout: Layout) -> np.ndarray:
     return np.concatenate([layout.axes, np.cross(x, layout.axes)], axis=1)
 
 
+class AngleTorus:
+    """Shared methods of parameterisations by one in-plane angle per unit, each a 2-vector (c, s) read as
+    its direction (theta in R^(2m), the angle torus T^m): needs ``size``, ``n_params`` and ``arrays``."""
+
+    def layout(self, theta: np.ndarray, *, name: str = "optimised", meta: dict | None = None) -> Layout:
+        pos, ax = self.arrays(theta)
+        return Layout(name=name, size=self.size, positions=pos, axes=ax, meta=meta or {})
+
+    def normalise(self, theta: np.ndarray) -> np.ndarray:
+        t = np.asarray(theta, dtype=float).reshape(-1, 2)
+        return (t / np.linalg.norm(t, axis=1, keepdims=True)).ravel()
+
+    def random(self, rng: np.random.Generator) -> np.ndarray:
+        """Uniform in-plane angles (normal 2-vectors, normalised)."""
+        return self.normalise(rng.standard_normal(self.n_params))
+
+
 @dataclass(frozen=True)
-class FacePattern:
+class FacePattern(AngleTorus):
     """Dual units at fixed face points, each with one in-plane angle (theta: 2 per unit).
 
     Parameters
@@ -153,18 +170,6 @@ class FacePattern:
         x = ca.SX(ca.DM(np.array(xs)))
         u = ca.vertcat(*[ca.horzcat(*row) for row in us])
         return x, u
-
-    def layout(self, theta: np.ndarray, *, name: str = "optimised", meta: dict | None = None) -> Layout:
-        pos, ax = self.arrays(theta)
-        return Layout(name=name, size=self.size, positions=pos, axes=ax, meta=meta or {})
-
-    def normalise(self, theta: np.ndarray) -> np.ndarray:
-        t = np.asarray(theta, dtype=float).reshape(-1, 2)
-        return (t / np.linalg.norm(t, axis=1, keepdims=True)).ravel()
-
-    def random(self, rng: np.random.Generator) -> np.ndarray:
-        """Uniform in-plane angles (normal 2-vectors, normalised)."""
-        return self.normalise(rng.standard_normal(self.n_params))
 
     def from_layout(self, layout: Layout, *, tol: float = 1e-5) -> np.ndarray:
         """Normalised theta of a layout of dual units at exactly these face points (ValueError otherwise)."""

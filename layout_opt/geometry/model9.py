@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import Layout
+from .faces import AngleTorus
 from .sphere import BOX
 
 __all__ = ["Model9SinglePattern", "model9_single_patterns", "TYPE_NAMES", "isotropy_possible", "types_of_counts"]
@@ -94,7 +95,7 @@ def types_of_counts(counts: tuple[int, ...]) -> tuple[int, ...]:
 
 
 @dataclass(frozen=True)
-class Model9SinglePattern:
+class Model9SinglePattern(AngleTorus):
     """Single sensors of fixed types (see the module docstring), one 2-vector (angle) each.
 
     Parameters
@@ -171,17 +172,6 @@ class Model9SinglePattern:
         x = ca.vertcat(*[ca.horzcat(*row) for row in xs])
         u = ca.vertcat(*[ca.horzcat(*row) for row in us])
         return x, u
-
-    def layout(self, theta: np.ndarray, *, name: str = "optimised", meta: dict | None = None) -> Layout:
-        pos, ax = self.arrays(theta)
-        return Layout(name=name, size=self.size, positions=pos, axes=ax, meta=meta or {})
-
-    def normalise(self, theta: np.ndarray) -> np.ndarray:
-        t = np.asarray(theta, dtype=float).reshape(-1, 2)
-        return (t / np.linalg.norm(t, axis=1, keepdims=True)).ravel()
-
-    def random(self, rng: np.random.Generator) -> np.ndarray:
-        return self.normalise(rng.standard_normal(self.n_params))
 
     def from_layout(self, layout: Layout, *, tol: float = 1e-5) -> np.ndarray:
         if layout.n != self.n:
