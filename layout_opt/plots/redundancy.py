@@ -124,8 +124,8 @@ def fdi_figure(data: dict) -> Figure:
 
 
 def isolability_price_figure(rows, *, model: str = "6"):
-    """Best GDOP vs N for each minimum parity angle (None: unconstrained), with the bound sqrt(18/N);
-    crosses at the top mark (N, angle) where no start satisfied the constraint."""
+    """Best GDOP vs N for each minimum parity angle (None: unconstrained), with the bound sqrt(18/N); at the
+    top, crosses mark cells proven infeasible and hollow circles cells where no start satisfied the constraint."""
     import math as _m
 
     import numpy as _np
@@ -145,15 +145,21 @@ def isolability_price_figure(rows, *, model: str = "6"):
     for k, ang in enumerate(angles):
         sel = [r for r in rows if r.angle_deg == ang]
         ok = [r for r in sel if _m.isfinite(r.gdop)]
-        bad = [r for r in sel if not _m.isfinite(r.gdop)]
+        proven = [r for r in sel if not _m.isfinite(r.gdop) and getattr(r, "proven_infeasible", False)]
+        unknown = [r for r in sel if not _m.isfinite(r.gdop) and not getattr(r, "proven_infeasible", False)]
         label = "no constraint" if ang is None else f"min parity angle {ang:g} deg"
         off = 0.06 * (k - (len(angles) - 1) / 2)
         ax.plot([r.n + off for r in ok], [r.gdop for r in ok], marker="o", ms=4, lw=1, label=label)
-        if bad:
-            ax.scatter([r.n + off for r in bad], [top] * len(bad), marker="x", color=ax.lines[-1].get_color())
+        color = ax.lines[-1].get_color()
+        if proven:
+            ax.scatter([r.n + off for r in proven], [top] * len(proven), marker="x", color=color)
+        if unknown:
+            ax.scatter([r.n + off for r in unknown], [top] * len(unknown), marker="o", facecolors="none",
+                       edgecolors=color)
     ax.set_xlabel("N (single-axis accelerometers)")
     ax.set_ylabel(f"best GDOP (model {model}, w' normalised by a)")
-    ax.set_title("Price of isolability on the sphere (x at the top: infeasible or not found)")
+    ax.set_title("Price of isolability on the sphere\n"
+                 "(at the top: x proven infeasible (Welch bound), o no feasible start found)", fontsize=10)
     ax.set_xticks(ns)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
