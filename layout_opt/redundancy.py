@@ -837,6 +837,19 @@ def _symbolic_h(ca, r, u, a, model: str):
     return h
 
 
+def _symbolic_inputs(ca, n: int, model: str, beta: float, purpose: str):
+    """Checked (spec, r, u, a, H) symbols shared by the CasADi fault-tolerance functions (H scaled by 1/a)."""
+    spec = _spec(model)
+    if n <= spec.n_unknowns:
+        raise ValueError(f"model {spec.name} needs N > {spec.n_unknowns} sensors for {purpose}, got N = {n}")
+    if not beta > 0:
+        raise ValueError(f"beta must be positive, got {beta}")
+    r = ca.SX.sym("positions", n, 3)
+    u = ca.SX.sym("axes", n, 3)
+    a = ca.SX.sym("size")
+    return spec, r, u, a, _symbolic_h(ca, r, u, a, spec.name)
+
+
 def worst_single_failure_gdop_function(n: int, model: str, *, beta: float = 20.0):
     """CasADi Function of the GDOP after each single sensor failure and a smooth worst case.
 
@@ -872,16 +885,7 @@ def worst_single_failure_gdop_function(n: int, model: str, *, beta: float = 20.0
     """
     import casadi as ca
 
-    spec = _spec(model)
-    if n <= spec.n_unknowns:
-        raise ValueError(f"model {spec.name} needs N > {spec.n_unknowns} sensors for single-failure "
-                         f"tolerance, got N = {n}")
-    if not beta > 0:
-        raise ValueError(f"beta must be positive, got {beta}")
-    r = ca.SX.sym("positions", n, 3)
-    u = ca.SX.sym("axes", n, 3)
-    a = ca.SX.sym("size")
-    h = _symbolic_h(ca, r, u, a, spec.name)
+    spec, r, u, a, h = _symbolic_inputs(ca, n, model, beta, "single-failure tolerance")
     minv_ht = ca.solve(h.T @ h, h.T)  # M^-1 H^T, (m x N)
     # (M^-1)_kk = sum_n (M^-1 H^T)_kn^2, since M^-1 H^T H M^-1 = M^-1; GDOP^2 = sum over k < 6.
     gdop2 = ca.sum1(ca.sum2(minv_ht[:6, :] ** 2))
@@ -927,16 +931,7 @@ def isolability_function(n: int, model: str, *, beta: float = 50.0):
     """
     import casadi as ca
 
-    spec = _spec(model)
-    if n <= spec.n_unknowns:
-        raise ValueError(f"model {spec.name} needs N > {spec.n_unknowns} sensors for a parity space, "
-                         f"got N = {n}")
-    if not beta > 0:
-        raise ValueError(f"beta must be positive, got {beta}")
-    r = ca.SX.sym("positions", n, 3)
-    u = ca.SX.sym("axes", n, 3)
-    a = ca.SX.sym("size")
-    h = _symbolic_h(ca, r, u, a, spec.name)
+    spec, r, u, a, h = _symbolic_inputs(ca, n, model, beta, "a parity space")
     p = ca.SX.eye(n) - h @ ca.solve(h.T @ h, h.T)
     pairs = pair_indices(n)
     pd = ca.diag(p)

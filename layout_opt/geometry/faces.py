@@ -85,6 +85,9 @@ class AngleTorus:
     """Shared methods of parameterisations by one in-plane angle per unit, each a 2-vector (c, s) read as
     its direction (theta in R^(2m), the angle torus T^m): needs ``size``, ``n_params`` and ``arrays``."""
 
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.full(self.n_params, -BOX), np.full(self.n_params, BOX)
+
     def layout(self, theta: np.ndarray, *, name: str = "optimised", meta: dict | None = None) -> Layout:
         pos, ax = self.arrays(theta)
         return Layout(name=name, size=self.size, positions=pos, axes=ax, meta=meta or {})
@@ -128,9 +131,6 @@ class FacePattern(AngleTorus):
     @property
     def units(self) -> str:
         return "dual"
-
-    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        return np.full(self.n_params, -BOX), np.full(self.n_params, BOX)
 
     def _map(self, theta, symbolic: bool):
         if symbolic:

@@ -27,7 +27,6 @@ import numpy as np
 
 from ..model import Layout
 from .faces import AngleTorus
-from .sphere import BOX
 
 __all__ = ["Model9SinglePattern", "model9_single_patterns", "TYPE_NAMES", "isotropy_possible", "types_of_counts"]
 
@@ -125,9 +124,6 @@ class Model9SinglePattern(AngleTorus):
     @property
     def units(self) -> str:
         return "single"
-
-    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        return np.full(self.n_params, -BOX), np.full(self.n_params, BOX)
 
     def _map(self, theta, symbolic: bool):
         if symbolic:
