@@ -42,9 +42,9 @@ from typing import Any
 
 import numpy as np
 
-from .model import Layout, evaluate_model, observation_matrix
+from .model import Layout, evaluate_model, kernel, observation_matrix
 from .problem import DesignProblem
-from .symbolic import INDEX_NAMES, extra_term_traces, index_traces, nuisance_sx
+from .symbolic import INDEX_NAMES, extra_term_traces, index_traces
 
 __all__ = ["TERMS", "FrontSpec", "ParetoPoint", "ParetoResult", "non_dominated", "trace_front", "sweep_front",
            "term_values", "term_expressions", "angular_error"]
@@ -203,14 +203,7 @@ def non_dominated(values: np.ndarray, *, rtol: float = 1e-9) -> np.ndarray:
 # -- terms ------------------------------------------------------------------------------------------
 def _rate_trace(x, u):
     """tr [(H^T H)^-1]_qq of model 12 (scaled columns): the Schur complement of J^T J in H^T H."""
-    import casadi as ca
-
-    j = ca.horzcat(u, ca.horzcat(x[:, 1] * u[:, 2] - x[:, 2] * u[:, 1], x[:, 2] * u[:, 0] - x[:, 0] * u[:, 2],
-                                 x[:, 0] * u[:, 1] - x[:, 1] * u[:, 0]))
-    q = nuisance_sx(x, u, "12")
-    qj = q.T @ j
-    s = q.T @ q - qj @ ca.solve(j.T @ j, qj.T)
-    return ca.trace(ca.inv(s))
+    return kernel.rate_block_trace(kernel.six_columns_of(x, u), kernel.nuisance_columns_of(x, u, "12"))
 
 
 def term_expressions(problem: DesignProblem, x, u, names, setup=None) -> dict[str, Any]:

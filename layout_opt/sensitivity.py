@@ -54,7 +54,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .model import MODELS, Layout, decoder, rate_coefficients, specific_force_field
+from .model import MODELS, Layout, decoder, kernel, rate_coefficients, specific_force_field
 
 __all__ = [
     "GRAVITY",
@@ -864,20 +864,8 @@ class SensitivitySetup:
 
 
 def _sx_cross(a, b):
-    import casadi as ca
-
-    return ca.vertcat(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def _sx_rate_coeffs(r, u):
-    """q_i (6 entries) of one sensor, symbolic (see observation.rate_coefficients)."""
-    ur = u[0] * r[0] + u[1] * r[1] + u[2] * r[2]
-    return [u[0] * r[0] - ur, u[1] * r[1] - ur, u[2] * r[2] - ur,
-            u[0] * r[1] + u[1] * r[0], u[0] * r[2] + u[2] * r[0], u[1] * r[2] + u[2] * r[1]]
-
-
-def _nuisance_indices(model: str) -> list[int]:
-    return {"6": [], "9": [3, 4, 5], "11": [0, 1, 3, 4, 5], "12": [0, 1, 2, 3, 4, 5]}[model]
+    """a x b of two 3 x 1 CasADi columns (the kernel's row-wise cross product on 1 x 3 rows)."""
+    return kernel.cross_rows(a.T, b.T).T
 
 
 def _sx_frame(r, u):
@@ -920,9 +908,9 @@ def sensitivity_function(n: int, size: float, model: str | None, spec, *, ridge:
         raise ValueError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}")
     n = int(n)
     a = float(size)
-    nuis = _nuisance_indices(model)
-    if n < 6 + len(nuis):
-        raise ValueError(f"model {model} needs at least {6 + len(nuis)} accelerometers, got {n}")
+    n_nuis = len(MODELS[model].nuisance)
+    if n < 6 + n_nuis:
+        raise ValueError(f"model {model} needs at least {6 + n_nuis} accelerometers, got {n}")
     zmom, zbar, gam = setup.states.moments()
     zmom = ca.DM(zmom)
     zbar_dm = ca.DM(zbar)
@@ -931,17 +919,13 @@ def sensitivity_function(n: int, size: float, model: str | None, spec, *, ridge:
 
     pos = ca.SX.sym("positions", n, 3)
     ax = ca.SX.sym("axes", n, 3)
-    rows_h, rs, us = [], [], []
+    rs, us = [], []
     for i in range(n):
-        r = pos[i, :].T
         u0 = ax[i, :].T
-        u = u0 / ca.sqrt(ca.sumsqr(u0))
-        q = _sx_rate_coeffs(r, u)
-        rows_h.append(ca.horzcat(u.T, _sx_cross(r, u).T / a, *[q[j] / a for j in nuis]))
-        rs.append(r)
-        us.append(u)
-    h = ca.vertcat(*rows_h)  # (N, p) scaled
-    reg = np.zeros(6 + len(nuis))
+        rs.append(pos[i, :].T)
+        us.append(u0 / ca.sqrt(ca.sumsqr(u0)))
+    h = kernel.observation_columns(pos / a, ca.horzcat(*us).T, model)  # (N, p) scaled (model.kernel)
+    reg = np.zeros(6 + n_nuis)
     reg[6:] = float(ridge)
     dsc = ca.solve(h.T @ h + ca.diag(ca.DM(reg)), h.T)  # (p, N), scaled unknowns
     d6 = ca.vertcat(dsc[0:3, :], dsc[3:6, :] / a)  # physical f, alpha rows

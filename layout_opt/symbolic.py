@@ -31,6 +31,8 @@ from typing import Any
 
 import numpy as np
 
+from .model import kernel
+
 __all__ = ["INDEX_NAMES", "EXTRA_TERMS", "TERM_NAMES", "index_traces", "extra_term_traces", "CompiledProblem",
            "compile_problem"]
 
@@ -45,52 +47,18 @@ EXTRA_TERMS = ("sensitivity", "worst_failure_gdop")
 TERM_NAMES = INDEX_NAMES + EXTRA_TERMS
 
 
-def _cross(a, b):
-    import casadi as ca
-
-    return ca.horzcat(
-        a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-        a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-        a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
-    )
-
-
 def nuisance_sx(x, u, model: str):
     """Model ``model``'s nuisance columns (scaled by 1/a) as SX, N x k (None for model 6)."""
-    import casadi as ca
-
-    prod = [u[:, j] * x[:, k] + u[:, k] * x[:, j] for j, k in ((0, 1), (0, 2), (1, 2))]
-    ur = u[:, 0] * x[:, 0] + u[:, 1] * x[:, 1] + u[:, 2] * x[:, 2]
-    sq = [u[:, j] * x[:, j] - ur for j in range(3)]
-    if model == "6":
-        return None
-    if model == "9":
-        return ca.horzcat(*prod)
-    if model == "11":
-        return ca.horzcat(sq[0], sq[1], *prod)
-    if model == "12":
-        return ca.horzcat(*sq, *prod)
-    raise ValueError(f"unknown model {model!r}")
+    return kernel.nuisance_columns_of(x, u, model)
 
 
 def index_traces(x, u, model: str) -> dict[str, Any]:
-    """Squared effective indices {p_gdop, w_gdop, gdop} as SX scalars, and Q^T Q under key ``qtq``."""
-    import casadi as ca
-
-    j = ca.horzcat(u, _cross(x, u))
-    s = ca.mtimes(j.T, j)
-    q = nuisance_sx(x, u, model)
-    qtq = None
-    if q is not None:
-        jq = ca.mtimes(j.T, q)
-        qtq = ca.mtimes(q.T, q)
-        s = s - ca.mtimes(jq, ca.solve(qtq, jq.T))  # J^T (I - P_Q) J
-    out = {
-        "p_gdop": ca.trace(ca.inv(s[:3, :3])),
-        "w_gdop": ca.trace(ca.inv(s[3:, 3:])),
-        "gdop": ca.trace(ca.inv(s)),
-        "qtq": qtq,
-    }
+    """Squared effective indices {p_gdop, w_gdop, gdop} as SX scalars, and Q^T Q under key ``qtq``
+    (:func:`layout_opt.model.kernel.effective_information`)."""
+    j = kernel.six_columns_of(x, u)
+    s, _, _, qtq = kernel.effective_information(j, kernel.nuisance_columns_of(x, u, model))
+    out = kernel.index_traces(s)
+    out["qtq"] = qtq
     return out
 
 

@@ -62,9 +62,9 @@ from typing import Any
 
 import numpy as np
 
-from .model import Layout, evaluate_model
+from .model import Layout, evaluate_model, kernel
 from .problem import DesignProblem, SubProblem
-from .symbolic import INDEX_NAMES, index_traces, nuisance_sx
+from .symbolic import INDEX_NAMES, index_traces
 
 __all__ = ["CLASSIFICATIONS", "Check", "Tolerances", "Verification", "verify", "verification_dict",
            "piece_for_layout", "tangent_basis", "KKT", "kkt_conditions", "RelaxationCertificate",
@@ -255,13 +255,7 @@ def _functions(problem: DesignProblem, piece: SubProblem) -> dict[str, Any]:
     lag = compiled.nlp["f"] + (ca.dot(lam, compiled.nlp["g"]) if compiled.n_cons else 0)
     hl, _ = ca.hessian(lag, th)
     # effective information S = J^T (I - P_Q) J, its 21 upper-triangle entries
-    j = ca.horzcat(u, ca.horzcat(x[:, 1] * u[:, 2] - x[:, 2] * u[:, 1], x[:, 2] * u[:, 0] - x[:, 0] * u[:, 2],
-                                 x[:, 0] * u[:, 1] - x[:, 1] * u[:, 0]))
-    s = j.T @ j
-    q = nuisance_sx(x, u, model)
-    if q is not None:
-        jq = j.T @ q
-        s = s - jq @ ca.solve(q.T @ q, jq.T)
+    s, _, _, _ = kernel.effective_information(kernel.six_columns_of(x, u), kernel.nuisance_columns_of(x, u, model))
     s_up = ca.vertcat(*[s[a, b] for a in range(6) for b in range(a, 6)])
     tr = index_traces(x, u, model)
     return {

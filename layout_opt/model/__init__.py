@@ -1,5 +1,6 @@
 """Pure numerical core: layouts, observation models, indices and decoders (numpy only, no I/O)."""
 
+from . import kernel
 from .indices import (
     DEFAULT_RTOL,
     VALIDITY_TOL,
@@ -37,6 +38,7 @@ __all__ = [
     "SIX_UNKNOWNS",
     "decoder",
     "evaluate",
+    "kernel",
     "evaluate_model",
     "gdop_indices",
     "lower_bounds",

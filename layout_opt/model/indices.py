@@ -25,8 +25,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import kernel
 from .layout import Layout
-from .observation import MODELS, SIX_UNKNOWNS, nuisance_columns, rate_coefficients, six_columns
+from .observation import MODELS, SIX_UNKNOWNS, nuisance_columns, six_columns
 
 __all__ = [
     "DEFAULT_RTOL",
@@ -165,25 +166,10 @@ def gdop_indices(j: np.ndarray, *, rtol: float = DEFAULT_RTOL) -> Indices:
     return Indices(math.sqrt(tp), math.sqrt(tw), math.sqrt(tg), "; ".join(reasons) or None)
 
 
-def _projector_complement(q: np.ndarray, rtol: float) -> tuple[np.ndarray, int, np.ndarray]:
-    """I - P_Q, rank of Q and the singular values of Q."""
-    n = q.shape[0]
-    if q.shape[1] == 0:
-        return np.eye(n), 0, np.zeros(0)
-    u, s, _ = np.linalg.svd(q, full_matrices=False)
-    k = _rank(s, rtol)
-    uk = u[:, :k]
-    return np.eye(n) - uk @ uk.T, k, s
-
-
 def _misspecification(layout: Layout, model: str) -> float:
-    q = rate_coefficients(layout.positions, layout.axes) / layout.size
-    if model == "9":
-        return float(np.max(np.abs(q[:, :3]), initial=0.0))
-    if model == "11":
-        ur = np.einsum("ij,ij->i", layout.axes, layout.positions) / layout.size
-        return float(np.max(np.abs(ur), initial=0.0))
-    return 0.0
+    """Largest |quantity| / a the model assumes zero (:func:`kernel.assumed_zero_columns`)."""
+    z = kernel.assumed_zero_columns(layout.positions, layout.axes, model) / layout.size
+    return float(np.max(np.abs(z), initial=0.0))
 
 
 def evaluate_model(layout: Layout, model: str, *, rtol: float = DEFAULT_RTOL) -> ModelReport:
@@ -195,8 +181,7 @@ def evaluate_model(layout: Layout, model: str, *, rtol: float = DEFAULT_RTOL) ->
     s_h = np.linalg.svd(h, compute_uv=False)
     rank = _rank(s_h, rtol)
 
-    comp, q_rank, s_q = _projector_complement(q, rtol)
-    jt = comp @ j  # J~ = (I - P_Q) J
+    _, jt, q_rank, s_q = kernel.effective_information(j, q, rtol=rtol)  # J~ = (I - P_Q) J
     idx = gdop_indices(jt, rtol=rtol)
 
     # Identifiability: unknown k is estimable iff e_k lies in the row space of H.
@@ -206,10 +191,10 @@ def evaluate_model(layout: Layout, model: str, *, rtol: float = DEFAULT_RTOL) ->
     identifiable = tuple(bool(x < 1e-6) for x in resid)
 
     mis = _misspecification(layout, spec.name)
-    valid = mis <= VALIDITY_TOL if spec.name in ("9", "11") else True
+    valid = mis <= VALIDITY_TOL if spec.assumed_zero else True
     reasons = []
     if not valid:
-        what = "squared-rate coefficients" if spec.name == "9" else "u_i.r_i"
+        what = "u_i.r_i" if spec.assumed_zero == ("u.r",) else "squared-rate coefficients"
         reasons.append(f"misspecified: {what} up to {mis:.3g} a are non-zero, but the model assumes {spec.assumption}")
     lost = [nm for nm, ok in zip(spec.unknowns, identifiable, strict=True) if not ok]
     if lost:

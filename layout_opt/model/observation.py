@@ -27,10 +27,10 @@ dimensionless; this changes no effective index, only how the nuisance block is r
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from . import kernel
+from .kernel import MODELS, SIX_UNKNOWNS, ModelSpec
 from .layout import Layout
 
 __all__ = [
@@ -44,39 +44,6 @@ __all__ = [
     "specific_force_field",
 ]
 
-SIX_UNKNOWNS = ("f_x", "f_y", "f_z", "alpha_x", "alpha_y", "alpha_z")
-_PRODUCTS = ("wx*wy", "wx*wz", "wy*wz")
-_SQUARES = ("wx^2", "wy^2", "wz^2")
-_DIFFS = ("wx^2-wz^2", "wy^2-wz^2")
-_PAIRS = ((0, 1), (0, 2), (1, 2))
-
-
-@dataclass(frozen=True)
-class ModelSpec:
-    """A decoding model: its name, its unknowns beyond (f, alpha) and what it assumes."""
-
-    name: str
-    nuisance: tuple[str, ...]
-    assumption: str
-
-    @property
-    def unknowns(self) -> tuple[str, ...]:
-        """All unknowns in decoder row order: f (= p'' + g), alpha (= w'), then the nuisance terms."""
-        return SIX_UNKNOWNS + self.nuisance
-
-    @property
-    def n_unknowns(self) -> int:
-        return len(self.unknowns)
-
-
-MODELS: dict[str, ModelSpec] = {
-    "6": ModelSpec("6", (), "the angular-rate terms are known (integrated from alpha)"),
-    "9": ModelSpec("9", _PRODUCTS, "every squared-rate coefficient u_ij r_ij - u_i.r_i vanishes"),
-    "11": ModelSpec("11", _DIFFS + _PRODUCTS, "every axis is perpendicular to its lever arm (u_i.r_i = 0)"),
-    "12": ModelSpec("12", _SQUARES + _PRODUCTS, "none (general linear model)"),
-}
-
-
 def rate_coefficients(positions: np.ndarray, axes: np.ndarray) -> np.ndarray:
     """Coefficients q_i of the six angular-rate products in each reading.
 
@@ -88,14 +55,9 @@ def rate_coefficients(positions: np.ndarray, axes: np.ndarray) -> np.ndarray:
     Returns
     -------
     ndarray, shape (N, 6)
-        Columns (wx^2, wy^2, wz^2, wx*wy, wx*wz, wy*wz) [m].
+        Columns (wx^2, wy^2, wz^2, wx*wy, wx*wz, wy*wz) [m] (:func:`kernel.rate_coefficient_columns`).
     """
-    r = np.asarray(positions, dtype=float)
-    u = np.asarray(axes, dtype=float)
-    ur = np.einsum("ij,ij->i", u, r)
-    squares = u * r - ur[:, None]  # u_ij r_ij - u.r
-    products = np.stack([u[:, j] * r[:, k] + u[:, k] * r[:, j] for j, k in _PAIRS], axis=1)
-    return np.concatenate([squares, products], axis=1)
+    return kernel.rate_coefficient_columns(np.asarray(positions, dtype=float), np.asarray(axes, dtype=float))
 
 
 def six_columns(layout: Layout, *, scaled: bool = True) -> np.ndarray:
@@ -103,7 +65,7 @@ def six_columns(layout: Layout, *, scaled: bool = True) -> np.ndarray:
 
     With ``scaled=False`` the lever-arm columns are in metres (not divided by a).
     """
-    lever = np.cross(layout.positions, layout.axes)
+    lever = kernel.lever_columns(layout.positions, layout.axes)
     if scaled:
         lever = lever / layout.size
     return np.concatenate([layout.axes, lever], axis=1)
@@ -111,17 +73,8 @@ def six_columns(layout: Layout, *, scaled: bool = True) -> np.ndarray:
 
 def nuisance_columns(layout: Layout, model: str, *, scaled: bool = True) -> np.ndarray:
     """The angular-rate columns of ``model``, shape (N, k) with k = 0, 3, 5 or 6 [1, or m unscaled]."""
-    spec = _spec(model)
-    q = rate_coefficients(layout.positions, layout.axes)
-    if scaled:
-        q = q / layout.size
-    if spec.name == "6":
-        return np.zeros((layout.n, 0))
-    if spec.name == "9":
-        return q[:, 3:]
-    if spec.name == "11":
-        return np.concatenate([q[:, 0:2], q[:, 3:]], axis=1)
-    return q
+    q = kernel.nuisance_columns_of(layout.positions, layout.axes, model)
+    return q / layout.size if scaled else q
 
 
 def observation_matrix(layout: Layout, model: str, *, scaled: bool = True) -> np.ndarray:
@@ -147,10 +100,3 @@ def specific_force_field(
     alpha = np.asarray(alpha, dtype=float)
     w = np.asarray(w, dtype=float)
     return f + np.cross(alpha, r) + np.cross(w, np.cross(w, r))
-
-
-def _spec(model: str) -> ModelSpec:
-    try:
-        return MODELS[str(model)]
-    except KeyError:
-        raise ValueError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}") from None
