@@ -1013,3 +1013,42 @@ def sensitivity_objective(n: int, size: float, model: str | None, spec, *, ridge
     wl, wa = setup.weights
     return ca.Function("sensitivity_objective", [pos, ax], [wl * lin + wa * ang], ["positions", "axes"],
                        ["objective"])
+
+
+def setup_from_dict(section: dict) -> SensitivitySetup:
+    """The :class:`SensitivitySetup` of a *validated* ``sensitivity:`` section as plain data.
+
+    ``section`` is what :class:`layout_opt.config.sensitivity.SensitivitySpec` dumps (defaults filled
+    in, ``None`` values left out); the problem carries it as JSON so that it stays hashable. This is
+    the one place where a section becomes errors, motion states and objective settings, used by the
+    configuration layer and by the compiled objective alike (the core reads no YAML).
+    """
+    errors = ErrorModel(position=section["position_error"], axis=section["axis_error"],
+                        distribution=section["distribution"], scale_factor=section["scale_factor_error"],
+                        bias=section["bias_error"])
+    parts = []
+    for e in section["excitation"]:
+        s = e.get("sinusoid")
+        if s is not None:
+            parts.append(sinusoidal_states(linear_amplitude=s["linear_amplitude"],
+                                           angular_amplitude=s["angular_acceleration_amplitude"],
+                                           frequency=s["frequency"], duration=s.get("duration"),
+                                           steps=s["steps"], initial_rate=s["initial_angular_velocity"]))
+        else:
+            parts.append(constant_states([(e["specific_force"], e["angular_acceleration"],
+                                           e.get("angular_velocity") or (0.0, 0.0, 0.0))]))
+    if len(parts) == 1:
+        states = parts[0]
+    else:
+        states = MotionStates(
+            *[np.concatenate([np.asarray(getattr(p, k)) for p in parts], axis=0)
+              for k in ("specific_force", "angular_acceleration", "angular_velocity")],
+            label=" + ".join(p.label for p in parts),
+        )
+    if section["gravity"]:
+        states = with_gravity(states, direction=section["gravity_direction"])
+    obj = section["objective"]
+    w = obj["weights"]
+    return SensitivitySetup(errors=errors, states=states, model=str(section["model"]), method=obj["method"],
+                            saa_samples=obj["saa_samples"], seed=section["seed"],
+                            weights=(w["linear"], w["angular"]), samples=section["samples"])

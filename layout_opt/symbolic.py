@@ -208,9 +208,9 @@ def sensitivity_setup_from_json(text: str):
     """The SensitivitySetup of a validated ``sensitivity:`` section stored as JSON (hashable)."""
     import json
 
-    from .config.sensitivity import sensitivity_from_mapping
+    from .sensitivity import setup_from_dict
 
-    return sensitivity_from_mapping(json.loads(text)).to_setup()
+    return setup_from_dict(json.loads(text))
 
 
 def nuisance_gram_eigenvalues(compiled: CompiledProblem, theta: np.ndarray) -> np.ndarray:

@@ -38,9 +38,7 @@ from ..sensitivity import (
     ErrorModel,
     MotionStates,
     SensitivitySetup,
-    constant_states,
-    sinusoidal_states,
-    with_gravity,
+    setup_from_dict,
 )
 from .common import as_nonnegative, as_positive, as_vector3, read_yaml_mapping, validate_model
 
@@ -102,16 +100,6 @@ class ExcitationSpec(BaseModel):
             raise ValueError("a constant state needs specific_force [m/s^2] and angular_acceleration [rad/s^2] "
                              "(angular_velocity [rad/s] optional), or give sinusoid: {...}")
         return self
-
-    def states(self) -> MotionStates:
-        if self.sinusoid is not None:
-            s = self.sinusoid
-            return sinusoidal_states(linear_amplitude=s.linear_amplitude,
-                                     angular_amplitude=s.angular_acceleration_amplitude,
-                                     frequency=s.frequency, duration=s.duration, steps=s.steps,
-                                     initial_rate=s.initial_angular_velocity)
-        return constant_states([(self.specific_force, self.angular_acceleration,
-                                 self.angular_velocity or (0.0, 0.0, 0.0))])
 
 
 class WeightsSpec(BaseModel):
@@ -197,35 +185,15 @@ class SensitivitySpec(BaseModel):
 
     # -- the pure objects -------------------------------------------------------------------------
     def error_model(self) -> ErrorModel:
-        return ErrorModel(position=self.position_error, axis=self.axis_error, distribution=self.distribution,
-                          scale_factor=self.scale_factor_error, bias=self.bias_error)
+        return self.to_setup().errors
 
     def states(self) -> MotionStates:
         """All excitation entries' states, concatenated, with gravity added if asked."""
-        parts = [e.states() for e in self.excitation]
-        if len(parts) == 1:
-            st = parts[0]
-        else:
-            st = MotionStates(
-                *[sum_rows([getattr(p, k) for p in parts])
-                  for k in ("specific_force", "angular_acceleration", "angular_velocity")],
-                label=" + ".join(p.label for p in parts),
-            )
-        if self.gravity:
-            st = with_gravity(st, direction=self.gravity_direction)
-        return st
+        return self.to_setup().states
 
     def to_setup(self) -> SensitivitySetup:
-        w = self.objective.weights
-        return SensitivitySetup(errors=self.error_model(), states=self.states(), model=self.model,
-                                method=self.objective.method, saa_samples=self.objective.saa_samples,
-                                seed=self.seed, weights=(w.linear, w.angular), samples=self.samples)
-
-
-def sum_rows(arrays):
-    import numpy as np
-
-    return np.concatenate([np.asarray(a) for a in arrays], axis=0)
+        """The core's setup, built by :func:`layout_opt.sensitivity.setup_from_dict` (one code path)."""
+        return setup_from_dict(self.model_dump(mode="json", exclude_none=True))
 
 
 def sensitivity_from_mapping(section: Any, *, file: str | None = None) -> SensitivitySpec:
