@@ -42,21 +42,17 @@ from typing import Any
 
 import numpy as np
 
-from .model import Layout, evaluate_model, kernel, observation_matrix
+from .model import Layout, evaluate_model
 from .problem import DesignProblem
-from .symbolic import INDEX_NAMES, extra_term_traces, index_traces
+from .symbolic import INDEX_NAMES, index_traces
+from .terms import TERMS as TERM_REGISTRY
+from .terms import TermContext
+from .terms import term_values as registry_values
 
 __all__ = ["TERMS", "FrontSpec", "ParetoPoint", "ParetoResult", "non_dominated", "trace_front", "sweep_front",
            "term_values", "term_expressions", "angular_error"]
 
-TERMS: dict[str, str] = {
-    "p_gdop": "p''GDOP (effective)",
-    "w_gdop": "w'GDOP (effective)",
-    "gdop": "GDOP (effective)",
-    "sensitivity": "installation-error RMS [m/s^2] (first order)",
-    "worst_failure_gdop": "worst GDOP after one failure",
-    "rate_gdop": "rate-product GDOP (model 12)",
-}
+TERMS: dict[str, str] = {k: t.label for k, t in TERM_REGISTRY.items()}  # labels of layout_opt.terms
 SWEEPS: dict[str, str] = {"n": "number of accelerometers N", "size": "sphere radius a [m]"}
 SWEEP_ONLY: dict[str, str] = {"angular_error": "angular-acceleration error RMS [rad/s^2] (size sweep only)"}
 
@@ -201,62 +197,33 @@ def non_dominated(values: np.ndarray, *, rtol: float = 1e-9) -> np.ndarray:
 
 
 # -- terms ------------------------------------------------------------------------------------------
-def _rate_trace(x, u):
-    """tr [(H^T H)^-1]_qq of model 12 (scaled columns): the Schur complement of J^T J in H^T H."""
-    return kernel.rate_block_trace(kernel.six_columns_of(x, u), kernel.nuisance_columns_of(x, u, "12"))
-
-
 def term_expressions(problem: DesignProblem, x, u, names, setup=None) -> dict[str, Any]:
-    """SX expressions T (squared terms) of ``names`` at X = r / a, U (N x 3 SX)."""
+    """SX expressions T (squared terms) of ``names`` at X = r / a, U (N x 3 SX), by their registry entries
+    (the three indices from one Schur complement, :func:`layout_opt.symbolic.index_traces`)."""
+    ctx = TermContext(model=problem.compiled_model, size=problem.size, n=problem.n, units=problem.units,
+                      sensitivity=setup)
     out: dict[str, Any] = {}
-    model = problem.compiled_model
-    tr = index_traces(x, u, model)
+    if any(k in INDEX_NAMES for k in names):
+        tr = index_traces(x, u, ctx.model)
+        out.update({k: tr[k] for k in names if k in INDEX_NAMES})
     for k in names:
-        if k in INDEX_NAMES:
-            out[k] = tr[k]
-        elif k == "rate_gdop":
-            out[k] = _rate_trace(x, u)
-    extra = [k for k in names if k in ("sensitivity", "worst_failure_gdop")]
-    if extra:
-        if "sensitivity" in extra and setup is None:
-            raise ValueError("the sensitivity term needs a sensitivity setup (the problem's sensitivity: section)")
-        out.update(extra_term_traces(x, u, model, problem.size, extra, {"sensitivity_setup": setup}))
+        if k not in INDEX_NAMES:
+            why = TERM_REGISTRY[k].unavailable(ctx)
+            if why and TERM_REGISTRY[k].needs_sensitivity:
+                raise ValueError(f"{why} (pass the problem's sensitivity setup)")
+            out[k] = TERM_REGISTRY[k].symbolic(x, u, ctx)
     return out
 
 
 def term_values(problem: DesignProblem, layout: Layout, setup=None) -> dict[str, float]:
-    """Every applicable term at ``layout`` by numpy (independent of the CasADi expressions).
-
-    Always the three effective indices of the problem's model; ``sensitivity`` when ``setup`` is
-    given (first order, sqrt of the weighted mean squared error); ``worst_failure_gdop`` (exact
-    max) when N exceeds the model's unknowns; ``rate_gdop`` for model 12.
-    """
-    rep = evaluate_model(layout, problem.model)
-    out = {"p_gdop": rep.indices.p_gdop, "w_gdop": rep.indices.w_gdop, "gdop": rep.indices.gdop}
-    if setup is not None:
-        from .sensitivity import first_order
-
-        fo = first_order(layout, setup.model, setup.errors, setup.states)
-        wl, wa = setup.weights
-        out["sensitivity"] = math.sqrt(wl * fo.mse_linear + wa * layout.size**2 * fo.mse_angular)
-    from .model import MODELS
-
-    if layout.n > MODELS[problem.model].n_unknowns:
-        from .redundancy import single_failure_gdop
-
-        out["worst_failure_gdop"] = float(np.max(single_failure_gdop(layout, problem.model)))
-    if problem.model == "12":
-        h = observation_matrix(layout, "12")
-        m = h.T @ h
-        try:
-            c = np.linalg.inv(m)
-            out["rate_gdop"] = float(math.sqrt(np.trace(c[6:, 6:]))) if np.linalg.cond(m) < 1e12 else math.inf
-        except np.linalg.LinAlgError:
-            out["rate_gdop"] = math.inf
-    return out
+    """Every applicable term at ``layout`` by numpy (independent of the CasADi expressions): each
+    registry entry's ``value`` (layout_opt.terms) available for the problem's model, N and ``setup``
+    (the three effective indices always; ``sensitivity`` when ``setup`` is given; ``worst_failure_gdop``,
+    the exact max, when N exceeds the model's unknowns; ``rate_gdop`` for model 12)."""
+    ctx = TermContext(model=problem.model, size=problem.size, n=layout.n, units=problem.units, sensitivity=setup)
+    return registry_values(layout, ctx)
 
 
-# -- one compiled scalarised problem per front --------------------------------------------------------
 class _Scalarised:
     """min sum_k w_k T_k(theta) s.t. T_c(theta) <= ubg_c (bounds passed at solve time) and the
     problem's own constraints (T - max^2 <= 0), as one IPOPT solver with weights as parameters."""

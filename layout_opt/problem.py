@@ -51,8 +51,8 @@ from .geometry.mounts import (
     mount_radius,
 )
 from .geometry.sites import MAX_SELECTIONS, SiteSet, count_selections
-from .model import MODELS, gdop_indices, lower_bounds
-from .symbolic import EXTRA_TERMS, TERM_NAMES
+from .model import MODELS, gdop_indices
+from .terms import INDEX_TERMS, TERMS, TermContext, term_values
 
 __all__ = ["DesignProblem", "ProblemError", "SubProblem", "MOUNTS"]
 
@@ -170,14 +170,14 @@ class DesignProblem:
         if not self.objective:
             raise ProblemError("the objective needs at least one index", key="objective")
         for name, w in self.objective:
-            if name not in TERM_NAMES:
-                raise ProblemError(f"unknown index {name!r}; expected one of {', '.join(TERM_NAMES)}",
+            if name not in TERMS:
+                raise ProblemError(f"unknown index {name!r}; expected one of {', '.join(TERMS)}",
                                    key="objective")
             if not (math.isfinite(w) and w > 0):
                 raise ProblemError(f"weight of {name} must be a positive number, got {w!r}", key="objective")
         for i, (name, mx) in enumerate(self.constraints):
-            if name not in TERM_NAMES:
-                raise ProblemError(f"unknown index {name!r}; expected one of {', '.join(TERM_NAMES)}",
+            if name not in TERMS:
+                raise ProblemError(f"unknown index {name!r}; expected one of {', '.join(TERMS)}",
                                    key=f"constraints[{i}].index")
             if not (math.isfinite(mx) and mx > 0):
                 raise ProblemError(f"max must be a positive number, got {mx!r}", key=f"constraints[{i}].max")
@@ -189,24 +189,30 @@ class DesignProblem:
         self._check_mount()
 
     def _check_terms(self) -> None:
-        used = {k for k, _ in self.objective} | {k for k, _ in self.constraints}
-        where = "objective" if any(k == "sensitivity" for k, _ in self.objective) else "constraints"
-        if "sensitivity" in used and self.sensitivity is None:
-            raise ProblemError("the sensitivity term needs a 'sensitivity:' section (error model and excitation)",
-                               key=where)
+        """Every term must be defined for the model and have what it needs (:meth:`Term.unavailable`)."""
+        ctx = self.term_context(setup=False)
+        for where, pairs in (("objective", self.objective), ("constraints", self.constraints)):
+            for name, _ in pairs:
+                why = TERMS[name].unavailable(ctx)
+                if why:
+                    raise ProblemError(why, key="model" if ctx.model not in TERMS[name].models else where)
         need = MODELS[self.model].n_unknowns
-        if ("worst_failure_gdop" in used or self.isolable is not None) and self.n <= need:
-            what = "worst_failure_gdop" if "worst_failure_gdop" in used else "isolable"
+        if self.isolable is not None and self.n <= need:
             raise ProblemError(
-                f"{what} needs redundancy: model {self.model} has {need} unknowns, so n must exceed {need}, "
-                f"got n = {self.n}", key="objective" if what == "worst_failure_gdop" else "constraints")
+                f"isolable needs redundancy: model {self.model} has {need} unknowns, so n must exceed {need}, "
+                f"got n = {self.n}", key="constraints")
         if self.isolable is not None and not 0 < self.isolable[0] < 90:
             raise ProblemError(f"min_angle_deg must be in (0, 90), got {self.isolable[0]!r}", key="constraints")
-        if (used & set(EXTRA_TERMS) or self.isolable is not None) and self.model == "9":
-            raise ProblemError(
-                "sensitivity, worst_failure_gdop and isolable are not available with model 9 in this version "
-                "(its exact face-pattern pieces are searched by their 6-column floors); use model 6, 11 or 12",
-                key="model")
+
+    def term_context(self, *, setup: bool = True) -> TermContext:
+        """The :class:`~layout_opt.terms.TermContext` of this problem (its model, size, N, units and, with
+        ``setup``, the sensitivity setup of its section; without, the section's JSON text)."""
+        st = self.sensitivity
+        if setup and self.sensitivity is not None:
+            from .symbolic import sensitivity_setup_from_json
+
+            st = sensitivity_setup_from_json(self.sensitivity)
+        return TermContext(model=self.model, size=self.size, n=self.n, units=self.units, sensitivity=st)
 
     def _check_model(self) -> None:
         m, units, axes = self.model, self.units, self.axes
@@ -428,26 +434,10 @@ class DesignProblem:
         return compile_problem(piece.param, piece.model, self.objective, self.constraints, self.extras)
 
     def term_values(self, layout) -> dict[str, float]:
-        """Numpy values of the extra terms used by the objective or constraints, at ``layout``.
-
-        ``sensitivity``: sqrt(w_l E|e_f|^2 + w_a a^2 E|e_alpha|^2) [m/s^2], first-order (analytic);
-        ``worst_failure_gdop``: the exact worst effective GDOP after one failure (no surrogate).
-        """
-        used = {k for k, _ in self.objective} | {k for k, _ in self.constraints}
-        out: dict[str, float] = {}
-        if "sensitivity" in used:
-            from .sensitivity import first_order
-            from .symbolic import sensitivity_setup_from_json
-
-            st = sensitivity_setup_from_json(self.sensitivity)
-            fo = first_order(layout, st.model, st.errors, st.states)
-            wl, wa = st.weights
-            out["sensitivity"] = math.sqrt(wl * fo.mse_linear + wa * layout.size**2 * fo.mse_angular)
-        if "worst_failure_gdop" in used:
-            from .redundancy import single_failure_gdop
-
-            out["worst_failure_gdop"] = float(np.max(single_failure_gdop(layout, self.model)))
-        return out
+        """Numpy values of the extra (non-index) terms used by the objective or constraints, at ``layout``
+        (each term's registry ``value``: e.g. ``worst_failure_gdop`` the exact worst case, no surrogate)."""
+        used = [k for k in TERMS if k in {n for n, _ in self.objective + self.constraints} and k not in INDEX_TERMS]
+        return term_values(layout, self.term_context(), used) if used else {}
 
     @property
     def objective_name(self) -> str:
@@ -495,8 +485,10 @@ class DesignProblem:
         return allowed
 
     def _bound_traces(self) -> float:
+        """A lower bound of the compiled objective sum w_k T_k: the closed-form bounds squared, 0 for a
+        term without one (every T_k >= 0)."""
         b = self.bound_indices()
-        return float(sum(w * b[k] ** 2 for k, w in self.objective)) if self.objective_terms <= set(b) else -math.inf
+        return float(sum(w * b.get(k, 0.0) ** 2 for k, w in self.objective))
 
     def pattern_counts(self) -> tuple[int, int]:
         """(pieces searched, pieces in the exact enumeration) for the discrete part of the problem."""
@@ -546,10 +538,10 @@ class DesignProblem:
             for pts in face_patterns(self.n // 2):
                 pat = FacePattern(points=pts, size=self.size)
                 six = _pattern_indices(pat)
-                floor = sum(w * six[k] ** 2 for k, w in self.objective)
+                floor = sum(w * six.get(k, 0.0) ** 2 for k, w in self.objective)  # other terms: T >= 0
                 if not math.isfinite(floor):
                     continue  # the 6-column indices are infinite for every angle: not observable
-                if any(six[k] > mx for k, mx in self.constraints):
+                if any(six.get(k, 0.0) > mx for k, mx in self.constraints):
                     continue  # even the 6-column index violates a constraint: infeasible piece
                 pieces.append(SubProblem("faces " + " ".join(_FACE_NAMES[c] for c in pts), pat, "9", floor))
             return tuple(sorted(pieces, key=lambda s: s.floor))
@@ -566,15 +558,7 @@ class DesignProblem:
         with u perpendicular to r and A, D isotropic, B = 0.
         """
         rho = self.mount_radius / self.size
-        b = lower_bounds(self.n, radius_ratio=rho, units="triaxial" if self.units == "triaxial" else "single")
-        out = {"p_gdop": b.p_gdop, "w_gdop": b.w_gdop, "gdop": b.gdop}
-        # after one failure N - 1 unit axes remain (tr A = N - 1, tr D <= N - 1, and for triads still
-        # tr D <= 2N/3): GDOP^2 >= 9/(N-1) + max(9/(N-1), 27/(2N) for triads)
-        m = self.n - 1
-        tw = (9.0 / m if self.units != "triaxial" else max(9.0 / m, 27.0 / (2 * self.n))) / rho**2
-        out["worst_failure_gdop"] = math.sqrt(9.0 / m + tw) if m > 0 else math.inf
-        out["sensitivity"] = 0.0  # no closed form: the trivial bound (a sensitivity objective is never certified)
-        return out
+        return {k: t.bound(self.n, rho, self.units) for k, t in TERMS.items() if t.bound is not None}
 
     def value_of(self, indices: dict[str, float]) -> float:
         """The reported objective value: the index itself for one index, else sum w index^2."""
@@ -584,10 +568,11 @@ class DesignProblem:
 
     def bound(self) -> float:
         """Lower bound of :meth:`value_of` (each term bounded separately; not always attainable); nan when
-        the objective has a term without a closed-form bound (sensitivity)."""
-        if any(k == "sensitivity" for k, _ in self.objective):
+        the objective has a term without a closed-form bound (e.g. sensitivity)."""
+        b = self.bound_indices()
+        if any(k not in b for k, _ in self.objective):
             return math.nan
-        return self.value_of(self.bound_indices())
+        return self.value_of(b)
 
     def to_dict(self) -> dict:
         """The resolved problem (every default filled in), as written into result.json."""

@@ -32,19 +32,16 @@ from typing import Any
 import numpy as np
 
 from .model import kernel
+from .terms import INDEX_TERMS, TERMS, TermContext
 
 __all__ = ["INDEX_NAMES", "EXTRA_TERMS", "TERM_NAMES", "index_traces", "extra_term_traces", "CompiledProblem",
            "compile_problem"]
 
-INDEX_NAMES = ("p_gdop", "w_gdop", "gdop")
-# Terms beyond the GDOP indices, each a squared "index" T whose square root is reported:
-#   sensitivity        : w_l E|e_f|^2 + w_a a^2 E|e_alpha|^2 [m^2/s^4], first-order installation-error mean
-#                        squared error (layout_opt.sensitivity.sensitivity_objective; the problem's
-#                        `sensitivity:` section gives errors, excitation, decoder model and weights)
-#   worst_failure_gdop : smooth log-sum-exp surrogate of max_i GDOP^2 after removing sensor i
-#                        (layout_opt.redundancy.worst_single_failure_gdop_function, Sherman-Morrison)
-EXTRA_TERMS = ("sensitivity", "worst_failure_gdop")
-TERM_NAMES = INDEX_NAMES + EXTRA_TERMS
+INDEX_NAMES = INDEX_TERMS  # compiled together from one Schur complement (index_traces)
+# Terms beyond the GDOP indices (layout_opt.terms: sensitivity, worst_failure_gdop, rate_gdop, ...), each
+# a squared "index" T whose square root is reported, built by its registry entry.
+EXTRA_TERMS = tuple(k for k in TERMS if k not in INDEX_TERMS)
+TERM_NAMES = tuple(TERMS)
 
 
 def nuisance_sx(x, u, model: str):
@@ -63,23 +60,13 @@ def index_traces(x, u, model: str) -> dict[str, Any]:
 
 
 def extra_term_traces(x, u, model: str, size: float, names, extras: dict) -> dict[str, Any]:
-    """SX expressions of the requested extra terms (see EXTRA_TERMS) at X = r/a, U.
+    """SX expressions of the requested extra terms (see EXTRA_TERMS) at X = r/a, U, by their registry
+    entries (:mod:`layout_opt.terms`).
 
     ``extras`` holds what they need: ``sensitivity_setup`` (a SensitivitySetup) for ``sensitivity``.
     """
-    n = int(x.shape[0])
-    pos = x * float(size)
-    out: dict[str, Any] = {}
-    if "sensitivity" in names:
-        from .sensitivity import sensitivity_objective
-
-        setup = extras["sensitivity_setup"]
-        out["sensitivity"] = sensitivity_objective(n, size, setup.model, setup)(pos, u)
-    if "worst_failure_gdop" in names:
-        from .redundancy import worst_single_failure_gdop_function
-
-        out["worst_failure_gdop"] = worst_single_failure_gdop_function(n, model)(pos, u, float(size))[0]
-    return out
+    ctx = TermContext(model=model, size=float(size), n=int(x.shape[0]), sensitivity=extras.get("sensitivity_setup"))
+    return {k: TERMS[k].symbolic(x, u, ctx) for k in names if k in EXTRA_TERMS}
 
 
 def isolability_constraints(x, u, model: str, size: float, min_angle_deg: float, min_detectability: float):

@@ -100,11 +100,11 @@ CASES = [
      "prob.yaml: max_per_face: max_per_face = 1 leaves room for at most 6 units on the six faces, the problem "
      "has 12"),
     ({"objective": "gdp"},
-     "prob.yaml: objective: expected one of p_gdop, w_gdop, gdop, sensitivity, worst_failure_gdop or "
+     "prob.yaml: objective: expected one of p_gdop, w_gdop, gdop, sensitivity, worst_failure_gdop, rate_gdop or "
      "{weighted: {index: weight, ...}}, got 'gdp'"),
     ({"objective": {"weighted": {"gdop": 1.0, "p": 2}}},
      "prob.yaml: objective: unknown index 'p' in weighted (allowed: p_gdop, w_gdop, gdop, sensitivity, "
-     "worst_failure_gdop)"),
+     "worst_failure_gdop, rate_gdop)"),
     ({"objective": {"weighted": {"gdop": 0}}},
      "prob.yaml: objective: expected a positive finite number (weight of gdop), got 0"),
     ({"constraints": [{"index": "w_gdop", "max": 0.9}, {"index": "w_gdop", "max": 1, "limit": 1}]},

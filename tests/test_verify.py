@@ -15,6 +15,7 @@ from layout_opt.cli.main import main
 from layout_opt.cli.verify import verify_table
 from layout_opt.config.layout_file import load_layout
 from layout_opt.config.problem import load_problem_file
+from layout_opt.config.sensitivity import sensitivity_from_mapping
 from layout_opt.model import Layout, evaluate_model
 from layout_opt.problem import DesignProblem
 from layout_opt.verify import Tolerances, kkt_conditions, verification_dict, verify
@@ -221,7 +222,7 @@ def test_pareto_epsilon_points_are_kkt_points_with_positive_multipliers():
         # the bound is stored to 9 digits and the layout file rounds positions: pad the cap by 1e-7
         prob = DesignProblem(name="eps", n=12, size=0.035, units="dual", axes="tangent", model="6",
                              objective=(("gdop", 1.0),), constraints=(("sensitivity", p["bound"] * (1 + 1e-7)),),
-                             sensitivity=json.dumps(sec))
+                             sensitivity=sensitivity_from_mapping(sec).model_dump_json(exclude_none=True))
         v = verify(prob, load_layout(ROOT / "results/pareto/gdop-sensitivity-12" / p["file"]))
         assert v.active == (0,) and v.multipliers[0] > 1.0
         assert v.stationary and v.feasible

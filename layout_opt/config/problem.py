@@ -25,7 +25,8 @@
     max_pieces: 8                # discrete pieces searched (cube face patterns, model-9 type patterns, orbits)
     sensitivity: {...}           # optional: installation-error settings (`layout-opt sensitivity` and the
                                  # `sensitivity` objective term); validated here too
-    # objective terms: p_gdop, w_gdop, gdop, sensitivity (first-order installation-error RMS [m/s^2]),
+    # objective terms (layout_opt.terms.TERMS): p_gdop, w_gdop, gdop, sensitivity (first-order installation-
+    # error RMS [m/s^2]), rate_gdop (model 12),
     # worst_failure_gdop (worst effective GDOP after one sensor failure); constraints also accept
     # {isolable: {min_angle_deg: 30, min_detectability: 0.0}} (every single fault isolable)
 
@@ -42,11 +43,12 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 
 from ..errors import InputError
 from ..problem import DesignProblem, ProblemError
+from ..terms import TERMS
 from .common import as_file_name, as_nonnegative, as_positive, as_vector3, read_yaml_mapping, validate_model
 
 __all__ = ["ProblemFile", "SolverSpec", "load_problem", "load_problem_file", "problem_from_mapping"]
 
-Term = Literal["p_gdop", "w_gdop", "gdop", "sensitivity", "worst_failure_gdop"]
+Term = Literal[tuple(TERMS)]  # the term registry's vocabulary (layout_opt.terms)
 
 
 class IsolableSpec(BaseModel):
@@ -210,7 +212,7 @@ class ProblemFile(BaseModel):
     @field_validator("objective", mode="before")
     @classmethod
     def _objective(cls, v: Any) -> dict[str, float]:
-        names = ("p_gdop", "w_gdop", "gdop", "sensitivity", "worst_failure_gdop")
+        names = tuple(TERMS)
         if isinstance(v, str) and v in names:
             return {v: 1.0}
         if isinstance(v, dict) and set(v) == {"weighted"} and isinstance(v["weighted"], dict) and v["weighted"]:
