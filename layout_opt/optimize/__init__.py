@@ -23,6 +23,7 @@ from .solvers import SOLVERS, check_options, get_solver, solver_versions
 
 __all__ = [
     "optimize",
+    "certificate_holds",
     "stationarity",
     "piece_of_layout",
     "Stationarity",
@@ -35,6 +36,12 @@ __all__ = [
     "get_solver",
     "solver_versions",
 ]
+
+
+def certificate_holds(gap: float | None, tol: float, *, degenerate: bool) -> bool:
+    """The certificate rule: the best value is within ``tol`` of the closed-form bound, and the best
+    layout is not degenerate (a nuisance block near rank loss makes the value an infimum, not an optimum)."""
+    return bool(gap is not None and gap <= tol and not degenerate)
 
 
 def optimize(
@@ -105,7 +112,7 @@ def optimize(
             "towards an infimum where Q loses rank (model 12: axes tending to u.r = 0), where it jumps; the "
             "value is not an attained, well-conditioned optimum and is not certified"
         )
-    certified = bool(gap is not None and gap <= problem.certify_tol and not degenerate)
+    certified = certificate_holds(gap, problem.certify_tol, degenerate=degenerate)
     return OptimizeResult(
         problem=problem, solver=solver, options=opts, seed=int(seed), n_starts=int(starts),
         starts=tuple(done), best=best, best_layout=layout, bound=bound, certified=certified, gap=gap,
