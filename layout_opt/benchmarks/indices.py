@@ -35,6 +35,8 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from ..model import kernel
+
 __all__ = [
     "SIZES",
     "MODELS_TIMED",
@@ -74,22 +76,8 @@ def random_theta(n: int, rng: np.random.Generator | int | None = None) -> np.nda
 
 
 def _columns(x: np.ndarray, u: np.ndarray, model: str) -> np.ndarray:
-    """G = [U, X x U, Q] (N x k), Q as in :func:`layout_opt.symbolic.nuisance_sx`."""
-    cols = [u, np.cross(x, u)]
-    if model == "6":
-        return np.concatenate(cols, axis=1)
-    prod = np.stack([u[:, j] * x[:, k] + u[:, k] * x[:, j] for j, k in ((0, 1), (0, 2), (1, 2))], axis=1)
-    ur = np.sum(u * x, axis=1)
-    sq = u * x - ur[:, None]  # u_j x_j - u.x, j = x, y, z
-    if model == "9":
-        cols.append(prod)
-    elif model == "11":
-        cols += [sq[:, :2], prod]
-    elif model == "12":
-        cols += [sq, prod]
-    else:
-        raise ValueError(f"unknown model {model!r}")
-    return np.concatenate(cols, axis=1)
+    """G = [U, X x U, Q] (N x k): the kernel's observation columns (:mod:`layout_opt.model.kernel`)."""
+    return kernel.observation_columns(x, u, model)
 
 
 def numpy_value(theta: np.ndarray, n: int, model: str = "6") -> float:
