@@ -33,6 +33,7 @@ COMMANDS: dict[str, str] = {
     "pareto": "layout_opt.cli.pareto",
     "verify": "layout_opt.cli.verify",
     "bench": "layout_opt.cli.bench",
+    "crb": "layout_opt.cli.crb",
 }
 
 
