@@ -64,6 +64,11 @@ def test_casadi_value_equals_the_numpy_analysis(term, seed):
     np_smooth, np_max, np_per = worst_case_expression(lay.positions, lay.axes, size=lay.size, term=term, spec=SPEC)
     np.testing.assert_allclose(np_per, ref, rtol=1e-9)
     assert ref.max() <= smooth[0] <= ref.max() * SPEC.n_directions ** (1 / SPEC.beta)
+    # the mapped (MX over one symbolic direction) variant is the same function
+    mapped = worst_case_function(lay.n, size=lay.size, term=term, spec=SPEC, mapped=True)
+    m_smooth, _, m_per = (np.array(v).ravel() for v in mapped(lay.positions, lay.axes))
+    np.testing.assert_allclose(m_per, ref, rtol=1e-9)
+    np.testing.assert_allclose(m_smooth, smooth, rtol=1e-12)
 
 
 @pytest.mark.parametrize("term", ["crb_worst", "crb_f_alpha_worst"])

@@ -42,7 +42,7 @@ import numpy as np
 
 from ..model import Layout
 from .bound import DEFAULT_SIGMA, noise_vector
-from .fisher import _rate_columns, ops_for, static_columns
+from .fisher import _is_casadi, _rate_columns, ops_for, static_columns
 
 __all__ = ["TERMS", "CRBTermSpec", "WorstCase", "hemisphere_directions", "structured_directions",
            "direction_traces", "direction_values", "smooth_max", "worst_case_expression", "worst_case_function",
@@ -155,8 +155,8 @@ def direction_traces(positions, axes, directions, *, size: float, sigma, omega0:
     Parameters
     ----------
     positions, axes : ndarray (N, 3) or CasADi N x 3
-    directions : ndarray (M, 3)
-        Unit directions (floats; fixed, not symbolic).
+    directions : ndarray (M, 3), or one CasADi 3 x 1 direction
+        Unit directions.
     size : float
         a [m].
     sigma : float or (N,)
@@ -186,8 +186,11 @@ def direction_traces(positions, axes, directions, *, size: float, sigma, omega0:
     ainv = ops.inv(amat)
     base_f = ops.trace(ainv[:3, :3])
     base_a = ops.trace(ainv[3:, 3:])
-    dirs = np.asarray(directions, dtype=float).reshape(-1, 3)
-    batches = [[float(x) for x in d] for d in dirs] if ops.symbolic else [[dirs[:, j][:, None] for j in range(3)]]
+    if _is_casadi(directions):  # one symbolic direction (3 x 1)
+        batches = [[directions[0], directions[1], directions[2]]]
+    else:
+        dirs = np.asarray(directions, dtype=float).reshape(-1, 3)
+        batches = [[float(x) for x in d] for d in dirs] if ops.symbolic else [[dirs[:, j][:, None] for j in range(3)]]
     out: list[list] = [[], [], [], []]
     for d in batches:
         g_s = ops.hcat([c * (wrow / a) for c in _rate_columns(r, u, d)])  # S d / a, (..., N, 3)
@@ -241,14 +244,29 @@ def worst_case_expression(positions, axes, *, size: float, term: str, spec: CRBT
     return smooth_max(vals, spec.beta), ops.max(vals), vals
 
 
-def worst_case_function(n: int, *, size: float, term: str, spec: CRBTermSpec, directions=None):
-    """CasADi Function ``term(positions[N x 3] m, axes[N x 3]) -> (smooth, max, per_direction[M x 1])`` (SX)."""
+def worst_case_function(n: int, *, size: float, term: str, spec: CRBTermSpec, directions=None,
+                        mapped: bool = False):
+    """CasADi Function ``term(positions[N x 3] m, axes[N x 3]) -> (smooth, max, per_direction[M x 1])``.
+
+    ``mapped=False``: one SX graph with every direction inlined (fast to evaluate; its dense Hessian is
+    large, ~25 M nodes for N = 12 and 64 directions). ``mapped=True``: an SX function of one (symbolic)
+    direction, mapped over the direction set in MX, so that derivatives are built per direction.
+    """
     import casadi as ca
 
-    pos = ca.SX.sym("positions", int(n), 3)
-    ax = ca.SX.sym("axes", int(n), 3)
-    smooth, mx, vals = worst_case_expression(pos, ax, size=size, term=term, spec=spec, directions=directions)
-    return ca.Function(term, [pos, ax], [smooth, mx, vals], ["positions", "axes"],
+    if not mapped:
+        pos = ca.SX.sym("positions", int(n), 3)
+        ax = ca.SX.sym("axes", int(n), 3)
+        smooth, mx, vals = worst_case_expression(pos, ax, size=size, term=term, spec=spec, directions=directions)
+        return ca.Function(term, [pos, ax], [smooth, mx, vals], ["positions", "axes"],
+                           ["smooth", "max", "per_direction"])
+    dirs = hemisphere_directions(spec.n_directions) if directions is None else np.asarray(directions, dtype=float)
+    ps, us, d = ca.SX.sym("positions", int(n), 3), ca.SX.sym("axes", int(n), 3), ca.SX.sym("direction", 3)
+    one = ca.Function(term + "_direction", [ps, us, d],
+                      [direction_values(ps, us, d, size=size, term=term, spec=spec)])
+    pos, ax = ca.MX.sym("positions", int(n), 3), ca.MX.sym("axes", int(n), 3)
+    vals = one.map(len(dirs))(pos, ax, ca.DM(dirs.T)).T  # M x 1
+    return ca.Function(term, [pos, ax], [smooth_max(vals, spec.beta), ca.mmax(vals), vals], ["positions", "axes"],
                        ["smooth", "max", "per_direction"])
 
 
