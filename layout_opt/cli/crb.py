@@ -248,6 +248,10 @@ def _text(d: dict, res) -> str:
             parts.append(f"{g} {r:.3f} +- {se:.3f}" if r is not None else f"{g} n/a")
         lines.append(f"  ML Monte-Carlo ({ml['trials']} trials, seed {ml['seed']}): MSE / CRB = " + ", ".join(parts)
                      + ("" if ml["sign_identifiable"] else " (omega modulo sign)"))
+        cv = ml["ml_over_crb_control_variate"]
+        lines.append("    with the efficient first-order error on the same noise as control variate: "
+                     + ", ".join(f"{g} {cv[g]:.4f}" if cv[g] is not None else f"{g} n/a"
+                                 for g in ("f", "alpha", "omega")))
         if ml["sign_identifiable"] and ml["sign_flips"] > 0:
             lines.append(f"  the ML estimate took the wrong sign of omega in {ml['sign_flips'] * 100:.3g} % of the "
                          "trials: alpha over the window separates +omega from -omega only weakly (the bound is local)")
