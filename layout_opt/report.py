@@ -18,7 +18,7 @@ __all__ = ["evaluation_dict", "model_dict", "evaluation_table", "fmt"]
 def layout_units(lay) -> str:
     """The unit kind of a layout from its file's ``units`` grouping: 'triaxial' (every group an orthonormal
     triad at one point), 'dual' (every group two orthogonal axes at one point), else 'single'. Only
-    triads change the closed-form bound (MATH.md); dual units have the single-axis bound."""
+    triads change the closed-form bound (docs/math.md); dual units have the single-axis bound."""
     groups = lay.meta.get("units") or []
     if not groups or sum(len(g) for g in groups) != lay.n or len({len(g) for g in groups}) != 1:
         return "single"

@@ -1,6 +1,6 @@
 """The numerical core: reading model, indices, bounds, invariances, decoders.
 
-Oracles: direct kinematics u.(f + alpha x r + w x (w x r)); the closed-form bounds of MATH.md (derived in
+Oracles: direct kinematics u.(f + alpha x r + w x (w x r)); the closed-form bounds of docs/math.md (derived in
 layout_opt.model.indices.lower_bounds); the Frisch-Waugh-Lovell identity; the seed paper's Table II.
 """
 
@@ -69,7 +69,7 @@ seeds = st.integers(min_value=0, max_value=2**32 - 1)
 # --- reading model -------------------------------------------------------------------------------
 
 def test_rate_coefficients_match_direct_centripetal_term():
-    """q_i . m(w) = u_i . (w x (w x r_i)) (MATH.md 'Reading'), for random geometry and rates."""
+    """q_i . m(w) = u_i . (w x (w x r_i)) (docs/math.md, section 1), for random geometry and rates."""
     rng = np.random.default_rng(1)
     r = rng.normal(size=(50, 3))
     u = rng.normal(size=(50, 3))
@@ -141,7 +141,7 @@ def test_table2_reference_values(name, p, w, g):
 
 
 def test_paper_layout_attains_the_bound_exactly():
-    """A = D = 4 I, B = 0 (MATH.md): GDOP = sqrt(18/12) = sqrt(1.5)."""
+    """A = D = 4 I, B = 0 (docs/math.md, section 4.2): GDOP = sqrt(18/12) = sqrt(1.5)."""
     j = six_columns(PAPER)
     np.testing.assert_allclose(j.T @ j, 4 * np.eye(6), atol=1e-12)
     ev = evaluate(PAPER)
