@@ -12,4 +12,4 @@ model: "6"
 objective: gdop
 constraints:
   - isolable: {min_angle_deg: 45}
-solver: {name: ipopt, starts: 4, seed: 0}
+solver: {name: "nlopt:LD_SLSQP", starts: 4, seed: 0}

@@ -12,4 +12,4 @@ axes: tangent
 model: "11"
 objective: gdop
 constraints: []
-solver: {name: nlopt:LD_LBFGS, starts: 4, seed: 0}
+solver: {name: "nlopt:LD_LBFGS", starts: 4, seed: 0}
