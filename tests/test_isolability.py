@@ -28,7 +28,8 @@ def test_constrained_optimum_meets_its_angle_and_proven_cells_are_skipped():
 def test_cli_writes_table_and_plot(tmp_path, capsys):
     out = tmp_path / "iso"
     assert main(["isolability", "--n", "9", "--angles", "60", "--starts", "1", "--out", str(out), "--quiet"]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["price.png", "result.json", "table.csv", "table.md"]
+    assert sorted(p.name for p in out.iterdir()) == [".layout-opt.json", "price.png", "result.json", "table.csv",
+                                                     "table.md"]
     data = json.loads((out / "result.json").read_text())
     assert [r["proven_infeasible"] for r in data["rows"]] == [False, True]
     assert "| 9 | 60 | infeasible |" in (out / "table.md").read_text()

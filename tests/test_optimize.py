@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,7 +21,8 @@ from layout_opt.optimize import SOLVERS, STATUSES, optimize, stationarity
 from layout_opt.optimize.multistart import start_seeds
 from layout_opt.problem import DesignProblem
 
-PAPER = "problems/layouts/paper-spherical-12.yaml"
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = str(ROOT / "problems" / "layouts" / "paper-spherical-12.yaml")
 
 
 def _paper_problem(model: str, **kw) -> DesignProblem:
@@ -278,7 +280,7 @@ def test_branch_and_bound_agrees_with_exhaustive_search():
 # -- CLI ------------------------------------------------------------------------------------------------------
 def test_cli_writes_results_atomically(tmp_path, capsys):
     out = tmp_path / "res"
-    rc = main(["optimize", "problems/paper-sphere-dual-12.yaml", "--out", str(out), "--starts", "3", "--json",
+    rc = main(["optimize", str(ROOT / "problems" / "paper-sphere-dual-12.yaml"), "--out", str(out), "--starts", "3", "--json",
                "--quiet"])
     assert rc == 0
     data = json.loads(capsys.readouterr().out)
@@ -307,9 +309,11 @@ def test_cli_interrupt_writes_partial_result(tmp_path, capsys, monkeypatch):
 
     monkeypatch.setattr(cli._Bar, "__call__", boom)
     out = tmp_path / "res"
-    rc = main(["optimize", "problems/paper-sphere-dual-12-model6.yaml", "--out", str(out), "--starts", "6"])
+    rc = main(["optimize", str(ROOT / "problems" / "paper-sphere-dual-12-model6.yaml"), "--out", str(out),
+               "--starts", "6"])
     assert rc == 130
-    data = json.loads((out / "result.json").read_text())
+    assert not out.exists()  # the partial result goes beside the (here absent) complete one
+    data = json.loads((tmp_path / "res.partial" / "result.json").read_text())
     assert data["partial"] is True and len(data["starts"]) == 2 and data["finished_starts"] == 2
     assert "partial result" in capsys.readouterr().err
 

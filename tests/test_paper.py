@@ -107,7 +107,8 @@ def test_committed_results_paper_are_what_the_command_produces(tmp_path, capsys)
     assert main(["paper", "--out", str(out), "--layouts", str(ROOT / "problems" / "layouts")]) == 0
     committed = ROOT / "results" / "paper"
     produced = sorted(p.name for p in out.iterdir())
-    assert produced == sorted(p.name for p in committed.iterdir() if not p.name.startswith("."))
+    assert produced == sorted(p.name for p in committed.iterdir())
+    assert json.loads((out / ".layout-opt.json").read_text())["files"] == produced[1:]  # the manifest first
     for name in produced:
         if name.endswith((".md", ".txt", ".csv", ".json")):
             assert (out / name).read_text() == (committed / name).read_text(), name
@@ -126,7 +127,7 @@ def test_paper_command_keeps_old_results_when_interrupted(tmp_path, monkeypatch)
         raise KeyboardInterrupt
 
     monkeypatch.setattr(cp, "_readme", boom)
-    assert main(["paper", "--out", str(out), "--no-figures"]) == 130
+    assert main(["paper", "--out", str(out), "--no-figures", "--force"]) == 130  # old.txt: not a result dir
     assert (out / "old.txt").read_text() == "earlier run"
     assert sorted(p.name for p in out.iterdir()) == ["old.txt"]
     assert [p.name for p in tmp_path.iterdir()] == ["paper"]  # no temporary directory left behind

@@ -71,8 +71,8 @@ def test_fdi_and_out_directory(capsys, tmp_path):
         assert 0 <= f["false_alarm_rate"] < 0.05
     assert d["fdi"]["bias"]["seed"] == 3 and d["fdi"]["step"]["seed"] == 4
     names = sorted(p.name for p in out.iterdir())
-    assert names == ["redundancy-failures.png", "redundancy-fdi.png", "redundancy-parity-angles.png",
-                     "redundancy.json", "redundancy.txt"]
+    assert names == [".layout-opt.json", "redundancy-failures.png", "redundancy-fdi.png",
+                     "redundancy-parity-angles.png", "redundancy.json", "redundancy.txt"]
     assert json.loads((out / "redundancy.json").read_text()) == d
 
 
@@ -127,7 +127,10 @@ def test_committed_results_are_regenerated(tmp_path):
     new = {p.name for p in out.iterdir()}
     old = {p.name for p in committed.iterdir() if p.suffix in (".json", ".txt")}
     assert new == old
-    for name in sorted(new):
+    manifest = json.loads((committed / ".layout-opt.json").read_text())
+    assert manifest["files"] == sorted(p.name for p in committed.iterdir() if p.name != ".layout-opt.json")
+    assert set(json.loads((out / ".layout-opt.json").read_text())["files"]) == new - {".layout-opt.json"}
+    for name in sorted(new - {".layout-opt.json"}):
         if name.endswith(".json"):
             _close(json.loads((out / name).read_text()), json.loads((committed / name).read_text()), name)
         else:

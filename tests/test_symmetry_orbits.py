@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,7 +23,8 @@ from layout_opt.optimize import optimize
 from layout_opt.problem import DesignProblem
 from layout_opt.symbolic import compile_problem
 
-PAPER_FILE = "problems/layouts/paper-spherical-12.yaml"
+ROOT = Path(__file__).resolve().parents[1]
+PAPER_FILE = str(ROOT / "problems" / "layouts" / "paper-spherical-12.yaml")
 PAPER = load_layout(PAPER_FILE)
 
 CASES = [("Oh", "dual", "tangent"), ("Oh", "single", "free"), ("T", "single", "free"), ("D3", "dual", "tangent"),
@@ -109,7 +111,7 @@ def test_paper_problem_under_oh_two_optimal_orbits_one_is_the_papers():
 
 
 def test_cli_symmetric_paper_problem_compares_equivalent(tmp_path, capsys):
-    prob = yaml.safe_load(open("problems/paper-sphere-dual-12.yaml"))
+    prob = yaml.safe_load((ROOT / "problems" / "paper-sphere-dual-12.yaml").read_text())
     prob.update(symmetry="Oh", references=[], solver={"name": "ipopt", "starts": 2, "seed": 0})
     path = tmp_path / "oh.yaml"
     path.write_text(yaml.safe_dump(prob))

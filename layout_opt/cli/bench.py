@@ -11,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..io import atomic_directory, dump_json
+from ..io import atomic_directory, check_output_dir, dump_json
 
 HELP = "measure index evaluation, optimiser, sweep and Monte-Carlo performance against the baselines"
 
@@ -20,7 +20,10 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true",
                    help="a smoke run (< 60 s): same keys, fewer repeats, smaller sweep; marked \"quick\": true")
     p.add_argument("--out", default="results/bench", metavar="DIR",
-                   help="result directory, replaced whole on success (default: results/bench)")
+                   help="result directory, replaced on success (default: results/bench)")
+    p.add_argument("--force", action="store_true",
+                   help="write into an existing --out directory that is not a layout-opt result directory "
+                        "(its other files are kept)")
     p.add_argument("--json", action="store_true", help="print the JSON object instead of the table")
 
 
@@ -28,12 +31,14 @@ def run(args: argparse.Namespace, *, settings: dict | None = None) -> int:
     from ..benchmarks.runner import render_markdown, render_table, run_bench
 
     out = Path(args.out)
+    force = getattr(args, "force", False)
+    check_output_dir(out, force=force)
 
     def progress(msg: str) -> None:
         print(f"bench: {msg}", file=sys.stderr, flush=True)
 
     data = run_bench(quick=args.quick, settings=settings, progress=progress)
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, command="bench", force=force) as tmp:
         (Path(tmp) / "bench.json").write_text(dump_json(data), encoding="utf-8")
         (Path(tmp) / "bench.md").write_text(render_markdown(data), encoding="utf-8")
     if args.json:

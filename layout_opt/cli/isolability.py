@@ -5,10 +5,9 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from pathlib import Path
 
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, dump_json
+from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json
 from ..report import fmt
 
 HELP = "price of isolability: best GDOP over N with and without 'every single fault isolable' (min parity angle)"
@@ -33,6 +32,9 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--starts", type=int, default=6, help="random starts per problem (default 6)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", default="results/isolability", help="output directory (default results/isolability/)")
+    p.add_argument("--force", action="store_true",
+                   help="write into an existing --out directory that is not a layout-opt result directory "
+                        "(its other files are kept)")
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
     p.add_argument("--quiet", action="store_true")
 
@@ -53,6 +55,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--angles: expected angles in (0, 90) degrees, got {args.angles!r}")
     if args.starts < 1:
         raise InputError(f"--starts: expected a positive integer, got {args.starts}")
+    out = check_output_dir(args.out, force=args.force)
     show = not args.quiet and sys.stderr.isatty()
 
     def progress(r):
@@ -66,8 +69,7 @@ def run(args: argparse.Namespace) -> int:
             "starts": args.starts, "seed": args.seed, "solver": "ipopt",
             "rows": [r.__dict__ for r in rows]}
     text = _table(rows, args)
-    out = Path(args.out)
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, command="isolability", force=args.force) as tmp:
         atomic_write_text(tmp / "table.md", text)
         atomic_write_text(tmp / "table.csv", _csv(rows))
         atomic_write_text(tmp / "result.json", dump_json({k: v for k, v in data.items()}))

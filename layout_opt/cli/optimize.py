@@ -10,7 +10,7 @@ from pathlib import Path
 from ..config.layout_file import load_layout
 from ..config.problem import load_problem_file
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, dump_json, write_layout
+from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path, write_layout
 from ..optimize import optimize, stationarity
 from ..optimize.serialize import result_dict, stationarity_dict
 
@@ -19,7 +19,11 @@ HELP = "optimise a layout for a problem YAML (multi-start, exact derivatives) an
 
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("problem", help="problem YAML file")
-    p.add_argument("--out", metavar="DIR", help="result directory (default results/<name>/)")
+    p.add_argument("--out", metavar="DIR", help="result directory (default results/<name>/; an interrupted "
+                   "run writes DIR.partial/ instead)")
+    p.add_argument("--force", action="store_true",
+                   help="write into an existing --out directory that is not a layout-opt result directory "
+                        "(its other files are kept)")
     p.add_argument("--starts", type=int, metavar="K", help="number of random starts (overrides the file)")
     p.add_argument("--seed", type=int, metavar="S", help="run seed (overrides the file)")
     p.add_argument("--workers", type=int, metavar="W", help="worker processes (overrides the file)")
@@ -53,6 +57,9 @@ class _Bar:
 
 def run(args: argparse.Namespace) -> int:
     problem, solver, file_refs = load_problem_file(args.problem)
+    out = Path(args.out) if args.out else Path("results") / problem.name
+    check_output_dir(out, force=args.force)
+    check_output_dir(partial_path(out), force=args.force, flag="--out (partial result)")
     for flag, val, low in (("--starts", args.starts, 1), ("--seed", args.seed, 0), ("--workers", args.workers, 1)):
         if val is not None and val < low:
             raise InputError(f"{flag}: expected an integer >= {low}, got {val}")
@@ -84,24 +91,24 @@ def run(args: argparse.Namespace) -> int:
     if bar.enabled and result.partial:
         sys.stderr.write("\n")
     data = result_dict(result, references=references)
-    out = Path(args.out) if args.out else Path("results") / problem.name
-    _write(out, result, data)
+    written = partial_path(out) if result.partial else out  # a partial result never replaces a complete one
+    _write(written, result, data, force=args.force)
     if args.json:
         print(dump_json(data), end="")
     else:
-        print(_summary(result, data, out))
+        print(_summary(result, data, written))
     if result.partial:
-        print(f"layout-opt: interrupted; partial result ({len(result.starts)} starts) written to {out}",
-              file=sys.stderr)
+        print(f"layout-opt: interrupted; partial result ({len(result.starts)} starts) written to {written}/; "
+              f"{out} left as it was", file=sys.stderr)
         return 130
     return 0 if result.best is not None else 1
 
 
-def _write(out: Path, result, data: dict) -> None:
+def _write(out: Path, result, data: dict, *, force: bool = False) -> None:
     from ..plots import save_figure
     from ..plots.optimize import layout_figure, starts_figure
 
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, command="optimize", force=force) as tmp:
         tmp = Path(tmp)
         atomic_write_text(tmp / "result.json", dump_json(data))
         if result.best_layout is not None:

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..config.layout_file import load_layout
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, dump_json
+from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json
 from ..paper import errata, paper_layout, paper_outputs, solving_subsets, table2_rows
 
 HELP = "reproduce the seed paper (Tables I-III, Eq. 7/10/19, the 64 subsets, ERRATA.md) into results/paper/"
@@ -27,6 +27,9 @@ def default_layout_dir() -> Path:
 
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", default="results/paper", help="output directory (default results/paper/)")
+    p.add_argument("--force", action="store_true",
+                   help="write into an existing --out directory that is not a layout-opt result directory "
+                        "(its other files are kept)")
     p.add_argument("--layouts", default=None, help="directory of the reference layout files "
                    "(default problems/layouts/)")
     p.add_argument("--no-figures", action="store_true", help="skip the error-analysis figures (Fig. 2-6)")
@@ -46,6 +49,7 @@ def load_reference_layouts(directory: Path) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
+    out = check_output_dir(args.out, force=args.force)
     layout_dir = Path(args.layouts) if args.layouts else default_layout_dir()
     layouts = load_reference_layouts(layout_dir)
     files = paper_outputs(layouts)
@@ -61,8 +65,7 @@ def run(args: argparse.Namespace) -> int:
         "errata": [e.__dict__ for e in errata(lay, t2)],
     }
     files["summary.json"] = dump_json(summary)
-    out = Path(args.out)
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, command="paper", force=args.force) as tmp:
         for name, text in files.items():
             atomic_write_text(tmp / name, text)
         figures = []

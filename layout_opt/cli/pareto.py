@@ -35,7 +35,7 @@ from ..config.common import read_yaml_mapping, validate_model
 from ..config.layout_file import load_layout
 from ..config.problem import problem_from_mapping
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, dump_json, write_layout
+from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, write_layout
 from ..model import lower_bounds
 from ..pareto import SWEEP_ONLY, SWEEPS, TERMS, FrontSpec, ParetoResult, angular_error, term_values, trace_front
 
@@ -61,6 +61,9 @@ class ParetoSection(BaseModel):
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("problem", help="problem YAML file with a pareto: section")
     p.add_argument("--out", metavar="DIR", help="result directory (default results/pareto/<name>/)")
+    p.add_argument("--force", action="store_true",
+                   help="write into an existing --out directory that is not a layout-opt result directory "
+                        "(its other files are kept)")
     p.add_argument("--points", type=int, metavar="K", help="epsilon points (overrides the file)")
     p.add_argument("--starts", type=int, metavar="K", help="random starts per point (overrides the file)")
 
@@ -113,6 +116,8 @@ def run(args: argparse.Namespace) -> int:
     import dataclasses
 
     problem, spec, setup, refs, options, ref_starts = load_pareto_problem(args.problem)
+    out = Path(args.out) if args.out else Path("results") / "pareto" / problem.name
+    check_output_dir(out, force=args.force)
     for flag, val, low in (("--points", args.points, 2), ("--starts", args.starts, 0)):
         if val is not None and val < low:
             raise InputError(f"{flag}: expected an integer >= {low}, got {val}")
@@ -125,9 +130,8 @@ def run(args: argparse.Namespace) -> int:
         result = trace_front(problem, spec, setup=setup, options=options, extra_starts=extra)
     except ValueError as exc:  # e.g. a problem with several pieces
         raise InputError(str(exc), file=str(args.problem)) from None
-    out = Path(args.out) if args.out else Path("results") / "pareto" / problem.name
     data = front_data(result, refs, setup)
-    write_front(out, result, data)
+    write_front(out, result, data, force=args.force)
     print(summary_text(data, out))
     return 0
 
@@ -211,7 +215,7 @@ def front_csv(data: dict) -> str:
     return buf.getvalue()
 
 
-def write_front(out: Path, result: ParetoResult, data: dict) -> None:
+def write_front(out: Path, result: ParetoResult, data: dict, *, force: bool = False) -> None:
     from ..plots import save_figure
     from ..plots.pareto import front_figure, gallery_figure
 
@@ -224,7 +228,7 @@ def write_front(out: Path, result: ParetoResult, data: dict) -> None:
         ns = np.arange(min(result.spec.values), max(result.spec.values) + 1)
         units = "triaxial" if prob.units == "triaxial" else "single"
         curve = (ns, np.array([getattr(lower_bounds(int(k), units=units), cols[0]) for k in ns]))
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, command="pareto", force=force) as tmp:
         tmp = Path(tmp)
         for k, p in enumerate(result.points):
             write_layout(tmp / "layouts" / f"point_{k:02d}.yaml", p.layout.replace(name=f"{prob.name}-point-{k:02d}"))

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from ..config.layout_file import load_layout
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, dump_json
+from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json
 from ..model import MODELS, Layout
 from ..redundancy import (
     MAX_PATTERNS,
@@ -52,6 +52,9 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-patterns", type=int, default=MAX_PATTERNS,
                    help=f"enumerate failure patterns up to this many per k, else sample ({MAX_PATTERNS})")
     p.add_argument("--out", metavar="DIR", help="also write redundancy.json, redundancy.txt and figures to DIR")
+    p.add_argument("--force", action="store_true",
+                   help="write into an existing --out directory that is not a layout-opt result directory "
+                        "(its other files are kept)")
 
 
 def motion_for(name: str, samples: int):
@@ -103,6 +106,8 @@ def _check(args: argparse.Namespace) -> None:
 
 def run(args: argparse.Namespace) -> int:
     _check(args)
+    if args.out:
+        check_output_dir(args.out, force=args.force)
     layout = load_layout(args.file)
     if layout.n < 6:
         raise InputError(f"expected at least 6 accelerometers (six unknowns p'', w'), got {layout.n}",
@@ -121,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
                         max_patterns=args.max_patterns, motion=args.motion)
     text = report_text(data)
     if args.out:
-        with atomic_directory(args.out) as tmp:
+        with atomic_directory(args.out, command="redundancy", force=args.force) as tmp:
             _write_one(Path(tmp), "redundancy", data, par, text)
     if args.json:
         print(dump_json(data), end="")
@@ -221,7 +226,7 @@ def write_reference_results(out_dir: str | Path = "results/redundancy",
 
     data = reference_data(layouts_dir)
     layouts = {load_layout(p).name: load_layout(p) for p in sorted(Path(layouts_dir).glob("*.yaml"))}
-    with atomic_directory(out_dir) as tmp:
+    with atomic_directory(out_dir, command="redundancy-reference") as tmp:
         out = Path(tmp)
         for name, models in data.items():
             atomic_write_text(out / f"{name}.json", dump_json(models))

@@ -8,7 +8,7 @@ from dataclasses import asdict
 from pathlib import Path
 
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, dump_json, dump_yaml
+from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, dump_yaml
 
 HELP = "run a sweep of problems (e.g. N = 9..18 per mount/units) and tabulate best indices, bounds, certificates"
 
@@ -16,6 +16,9 @@ HELP = "run a sweep of problems (e.g. N = 9..18 per mount/units) and tabulate be
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("sweep", help="sweep YAML file")
     p.add_argument("--out", metavar="DIR", help="output directory (default results/sweep/<name>/)")
+    p.add_argument("--force", action="store_true",
+                   help="write into an existing --out directory that is not a layout-opt result directory "
+                        "(its other files are kept)")
     p.add_argument("--workers", type=int, default=1, metavar="W", help="worker processes (default 1)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
@@ -26,6 +29,8 @@ def run(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise InputError(f"--workers: expected an integer >= 1, got {args.workers}")
     spec = load_sweep(args.sweep)
+    out = Path(args.out) if args.out else Path("results") / "sweep" / spec.name
+    check_output_dir(out, force=args.force)
     show = not args.quiet and sys.stderr.isatty()
 
     def progress(done, total, row):
@@ -35,20 +40,19 @@ def run(args: argparse.Namespace) -> int:
             sys.stderr.flush()
 
     result = run_sweep(spec, workers=args.workers, progress=progress)
-    out = Path(args.out) if args.out else Path("results") / "sweep" / spec.name
-    write_sweep(out, result)
+    write_sweep(out, result, force=args.force)
     n_cert = sum(r.certified for r in result.rows)
     print(f"sweep {result.name}: {len(result.rows)} problems in {result.time_s:.1f} s ({result.executor}); "
           f"{n_cert} certified global optima; written: {out}/table.csv, table.md, gdop_vs_n.png, sweep.json")
     return 0
 
 
-def write_sweep(out: Path, result) -> None:
+def write_sweep(out: Path, result, *, force: bool = False) -> None:
     from ..plots import save_figure
     from ..plots.sweep import gdop_vs_n_figure
     from ..sweep import table_csv, table_md
 
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, command="sweep", force=force) as tmp:
         tmp = Path(tmp)
         atomic_write_text(tmp / "table.csv", table_csv(result))
         atomic_write_text(tmp / "table.md", table_md(result))
