@@ -165,7 +165,6 @@ def test_bench_rejects_unknown_options(capsys):
 
 
 def test_sweep_item_times_run_sweep_when_it_exists(tmp_path):
-    pytest.importorskip("layout_opt.sweep")
     from layout_opt.benchmarks.sweep import run_sweep_benchmark
 
     card = tmp_path / "tiny.yaml"
@@ -183,7 +182,6 @@ def test_sweep_item_times_run_sweep_when_it_exists(tmp_path):
 
 
 def test_sweep_item_falls_back_when_run_sweep_fails(tmp_path):
-    pytest.importorskip("layout_opt.sweep")
     from layout_opt.benchmarks.sweep import run_sweep_benchmark
 
     card = tmp_path / "broken.yaml"

@@ -280,8 +280,8 @@ def test_branch_and_bound_agrees_with_exhaustive_search():
 # -- CLI ------------------------------------------------------------------------------------------------------
 def test_cli_writes_results_atomically(tmp_path, capsys):
     out = tmp_path / "res"
-    rc = main(["optimize", str(ROOT / "problems" / "paper-sphere-dual-12.yaml"), "--out", str(out), "--starts", "3", "--json",
-               "--quiet"])
+    rc = main(["optimize", str(ROOT / "problems" / "paper-sphere-dual-12.yaml"), "--out", str(out), "--starts", "3",
+               "--json", "--quiet"])
     assert rc == 0
     data = json.loads(capsys.readouterr().out)
     assert set(data) >= {"best", "bound", "certified", "starts", "problem", "versions", "solver", "partial"}

@@ -158,8 +158,9 @@ def test_motion_states_object_is_accepted():
         clean_readings(paper(), "9", object(), 5)
 
 
-def test_sensitivity_excitation_if_available():
-    sens = pytest.importorskip("layout_opt.sensitivity")
+def test_sensitivity_excitation():
+    import layout_opt.sensitivity as sens
+
     states = sens.with_gravity(sens.sinusoidal_states(steps=25))
     a, truth = clean_readings(paper(), "9", states, 0)
     assert a.shape == (25, 12)
