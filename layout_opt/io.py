@@ -179,10 +179,18 @@ def check_output_dir(path: str | Path, *, force: bool = False, flag: str = "--ou
     Path
         ``path`` as a Path.
     """
-    p = Path(path)
-    shown = f"{flag} {_show(path)}"
     if str(path) == "" or "\0" in str(path):
-        raise InputError(f"{shown}: expected a directory path")
+        raise InputError(f"{flag} {_show(path)}: expected a directory path")
+    p = Path(path)
+    parent = p.absolute().parent
+    if parent.is_dir():
+        with _locked(parent):  # no layout-opt writer swaps the directory while we look at it
+            return _check(p, force=force, flag=flag)
+    return _check(p, force=force, flag=flag)
+
+
+def _check(p: Path, *, force: bool, flag: str) -> Path:
+    shown = f"{flag} {_show(p)}"
     if p.is_symlink():
         raise InputError(f"{shown}: is a symbolic link; give the directory itself (it would replace the link)")
     if p.exists() and not p.is_dir():
@@ -276,15 +284,18 @@ def _exchange(a: Path, b: Path) -> bool:
 def _locked(directory: Path) -> Iterator[None]:
     """An exclusive flock on ``directory`` itself (no lock file left behind); SIGINT/SIGTERM held off inside."""
     fd = -1
-    if fcntl is not None:
+    for how in ("directory", "lock file") if fcntl is not None else ():
         try:
-            fd = os.open(directory, os.O_RDONLY)
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX)
-            except OSError:  # a file system without flock on directories: a lock file instead
-                os.close(fd)
+            if how == "directory":
+                fd = os.open(directory, os.O_RDONLY)
+            else:  # a file system without flock on directories
                 fd = os.open(directory / ".layout-opt.lock", os.O_RDWR | os.O_CREAT, 0o666 & ~_umask())
-                fcntl.flock(fd, fcntl.LOCK_EX)
+            fcntl.flock(fd, fcntl.LOCK_EX)
+            break
+        except OSError:  # neither: unlocked (a read-only parent, where nothing can be written anyway)
+            if fd >= 0:
+                os.close(fd)
+            fd = -1
         except BaseException:
             if fd >= 0:
                 os.close(fd)
@@ -366,7 +377,6 @@ def atomic_directory(path: str | Path, *, command: str = "layout-opt", force: bo
     from . import __version__
 
     target = Path(path)
-    check_output_dir(target, force=force, flag="output directory")
     target.parent.mkdir(parents=True, exist_ok=True)
     clean_stale_temporaries(target)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}{_TMP_TAG}{os.getpid()}-", dir=target.parent))
@@ -377,12 +387,9 @@ def atomic_directory(path: str | Path, *, command: str = "layout-opt", force: bo
         manifest = {"layout-opt": "result directory", "command": command, "version": __version__, "files": files}
         atomic_write_text(tmp / MANIFEST, dump_json(manifest))
         with _locked(target.parent):
-            if target.is_symlink() or (target.exists() and not target.is_dir()):
-                check_output_dir(target, force=force, flag="output directory")  # changed since: refuse
+            _check(target, force=force, flag="output directory")  # what a command checked may have changed
             if target.is_dir():
                 previous = read_manifest(target)
-                if previous is None and not force and _nonempty(target):
-                    check_output_dir(target, force=force, flag="output directory")
                 _keep_foreign(target, tmp, set(files) | set(previous["files"] if previous else ()))
                 os.chmod(tmp, stat.S_IMODE(target.stat().st_mode))
                 if not _exchange(tmp, target):
