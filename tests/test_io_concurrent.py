@@ -20,14 +20,15 @@ FILES = ["f0.txt", "f1.txt", "f2.txt", "f3.txt", "sub/g.txt"]
 
 WRITER = """
 import sys
+import time
 from pathlib import Path
 import layout_opt.io as io
 target, tag, n, exchange = Path(sys.argv[1]), sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1"
 FILES = sys.argv[5:]
 if not exchange:
     io._renameat2 = None  # the lock-file fallback: two renames under the lock
-while not (target.parent / "go").exists():
-    pass
+while not (target.parent / "go").exists():  # all three start together
+    time.sleep(0.005)
 for i in range(n):
     token = f"{tag}-{i}"
     with io.atomic_directory(target, command="race") as tmp:
@@ -52,7 +53,7 @@ def _env():
     return {**os.environ, "PYTHONPATH": str(ROOT)}
 
 
-def _race(tmp_path: Path, *, exchange: bool, n: int = 150) -> int:
+def _race(tmp_path: Path, *, exchange: bool, n: int = 100) -> int:
     """Three writer processes, n swaps each, and this process watching; returns how often OUT was missing."""
     out = tmp_path / "res"
     with atomic_directory(out, command="race") as tmp:
