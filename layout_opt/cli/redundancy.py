@@ -220,7 +220,7 @@ def _summary(data: dict[str, dict[str, dict]]) -> str:
 
 def write_reference_results(out_dir: str | Path = "results/redundancy",
                             layouts_dir: str | Path = "problems/layouts", *, figures: bool = True) -> dict:
-    """Write ``results/redundancy/`` (replacing it whole): one JSON per layout (all models), the
+    """Write ``results/redundancy/`` (replacing the previous run's files): one JSON per layout (all models), the
     summary table, the paper layout's text reports and, with ``figures``, its PNGs. Returns the data."""
     from ..redundancy import parity_analysis as _pa
 
