@@ -19,6 +19,7 @@ import signal
 import stat
 import sys
 import tempfile
+import unicodedata
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -169,7 +170,8 @@ def partial_path(path: str | Path) -> Path:
 def check_output_dir(path: str | Path, *, force: bool = False, flag: str = "--out") -> Path:
     """Refuse an output directory that a command could not, or must not, replace; before any computation.
 
-    Refused (:class:`InputError`, one line): a path that is a symbolic link, a file or anything else but a
+    Refused (:class:`InputError`, one line): a path with control characters (e.g. a name ending in a
+    newline); a path that is a symbolic link, a file or anything else but a
     directory; the current directory or one containing it; a mount point; a read-only directory, or a
     path whose nearest existing parent is read-only or not a directory; an existing, non-empty directory
     that is not a layout-opt result directory (no manifest), unless ``force``.
@@ -181,6 +183,8 @@ def check_output_dir(path: str | Path, *, force: bool = False, flag: str = "--ou
     """
     if str(path) == "" or "\0" in str(path):
         raise InputError(f"{flag} {_show(path)}: expected a directory path")
+    if any(unicodedata.category(c) == "Cc" for c in str(path)):
+        raise InputError(f"{flag} {_show(path)}: the path holds control characters (a newline, a tab, ...)")
     p = Path(path)
     parent = p.absolute().parent
     if parent.is_dir():

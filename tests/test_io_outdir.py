@@ -140,11 +140,11 @@ def test_check_output_dir_accepts_new_empty_and_result_directories(tmp_path):
     check_output_dir(tmp_path / "foreign", force=True)
     with pytest.raises(InputError, match="one line|symbolic|not a directory|current|result"):
         check_output_dir(tmp_path / "foreign" / "x")
-    weird = tmp_path / "a\nb"
-    weird.write_text("x")
-    with pytest.raises(InputError) as exc:
-        check_output_dir(weird)
-    assert "\n" not in str(exc.value)
+    for weird in (tmp_path / "escape\n", tmp_path / "a\tb"):  # e.g. a problem name ending in a newline
+        with pytest.raises(InputError, match="control characters") as exc:
+            check_output_dir(weird)
+        assert "\n" not in str(exc.value)
+    assert not (tmp_path / "escape\n").exists()
 
 
 # -- atomic_directory: what is kept, what is replaced, what is dropped ------------------------------------------
