@@ -407,7 +407,7 @@ def atomic_directory(path: str | Path, *, command: str = "layout-opt", force: bo
                         raise
                     tmp = aside
             else:
-                os.replace(tmp, target)  # onto nothing or an empty directory
+                os.replace(tmp, target)  # nothing there yet
                 tmp = None
     finally:
         if tmp is not None:

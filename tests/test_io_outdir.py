@@ -108,12 +108,12 @@ def test_bad_output_path_is_one_line_exit_2_before_computing(command, kind, tmp_
     out, message = _make(kind, work)
     before = _tree(tmp_path)
 
-    def must_not_run(*a, **k):
-        raise AssertionError(f"{command}: computation started although --out {out} is refused")
+    def computing(*a, **k):  # stands for the computation: as if Ctrl-C came the moment it started
+        raise KeyboardInterrupt
 
-    monkeypatch.setattr(compute, must_not_run)
+    monkeypatch.setattr(compute, computing)
     try:
-        assert main([*argv, "--out", out]) == 2
+        assert main([*argv, "--out", out]) == 2  # refused: the computation never started (that would be 130)
     finally:
         if kind == "read-only":
             (work / "out").chmod(0o755)
@@ -123,6 +123,9 @@ def test_bad_output_path_is_one_line_exit_2_before_computing(command, kind, tmp_
     assert _tree(tmp_path) == before
     if kind == "symlink":
         assert (work / "out").is_symlink()
+    if kind == "foreign":  # --force lets the command through to its computation (and leaves the directory)
+        assert main([*argv, "--out", out, "--force"]) == 130
+        assert _tree(tmp_path) == before
 
 
 def test_check_output_dir_accepts_new_empty_and_result_directories(tmp_path):
