@@ -87,7 +87,7 @@ def test_concurrent_writers_with_atomic_exchange(tmp_path):
 
 
 def test_concurrent_writers_with_the_lock_fallback(tmp_path):
-    _race(tmp_path, exchange=False)  # two renames under the lock: writers never fail, the result is whole
+    _race(tmp_path, exchange=False, n=60)  # two renames under the lock: writers never fail, the result is whole
 
 
 def test_kill_9_leftovers_are_cleaned_and_live_ones_kept(tmp_path):
