@@ -270,9 +270,10 @@ def test_effective_index_is_frisch_waugh_block_and_dominates(seed, n):
     h = observation_matrix(lay, "12")
     c = np.linalg.inv(h.T @ h)
     rep = ev.models["12"]
-    assert rep.indices.gdop**2 == pytest.approx(np.trace(c[:6, :6]), rel=1e-8)
-    assert rep.p_gain**2 == pytest.approx(np.trace(c[:3, :3]), rel=1e-8)
-    assert rep.w_gain**2 == pytest.approx(np.trace(c[3:6, 3:6]), rel=1e-8)
+    rel = 1e-9 + 1e-14 * np.linalg.cond(h) ** 2  # two inverses of H^T H (condition number cond(H)^2) compared
+    assert rep.indices.gdop**2 == pytest.approx(np.trace(c[:6, :6]), rel=rel)
+    assert rep.p_gain**2 == pytest.approx(np.trace(c[:3, :3]), rel=rel)
+    assert rep.w_gain**2 == pytest.approx(np.trace(c[3:6, 3:6]), rel=rel)
     j, q = h[:, :6], h[:, 6:]
     if np.linalg.norm(q.T @ j) > 1e-6:
         assert rep.indices.gdop > ev.paper.gdop
