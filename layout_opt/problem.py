@@ -38,25 +38,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .geometry import FacePattern, SphereParameterisation, check_units, face_patterns
-from .geometry.constraints import MountConstraints, separation_infeasible
-from .geometry.model9 import Model9SinglePattern, model9_single_patterns, types_of_counts
-from .geometry.mounts import (
-    FACE_NAMES,
-    CubeParameterisation,
-    CylinderParameterisation,
-    PlaneParameterisation,
-    cube_face_patterns,
-    faces_of_counts,
-    mount_radius,
-)
-from .geometry.sites import MAX_SELECTIONS, SiteSet, count_selections
-from .model import MODELS, gdop_indices, lower_bounds
+from .geometry import UNIT_SIZES, SphereParameterisation, check_units
+from .geometry.base import MountError, SubProblem
+from .geometry.constraints import MountConstraints
+from .geometry.registry import MOUNT_NAMES, Mount, mount_of, plane_resolution_note
+from .geometry.sites import SiteSet
+from .model import MODELS, lower_bounds
 from .symbolic import EXTRA_TERMS, TERM_NAMES
 
-__all__ = ["DesignProblem", "ProblemError", "SubProblem", "MOUNTS"]
+__all__ = ["DesignProblem", "ProblemError", "SubProblem", "MOUNTS", "plane_resolution_note"]
 
-MOUNTS = ("sphere", "cube", "plane", "cylinder", "sites")
+MOUNTS = MOUNT_NAMES  # the mount registry's names (layout_opt.geometry.registry)
 
 
 class ProblemError(ValueError):
@@ -65,16 +57,6 @@ class ProblemError(ValueError):
     def __init__(self, message: str, *, key: str):
         super().__init__(message)
         self.key = key
-
-
-@dataclass(frozen=True)
-class SubProblem:
-    """One smooth piece: a parameterisation, the model compiled on it, and its exact floor."""
-
-    label: str
-    param: object
-    model: str
-    floor: float  # lower bound of the objective on this piece (-inf if unknown)
 
 
 @dataclass(frozen=True)
@@ -231,93 +213,28 @@ class DesignProblem:
             )
 
     def _check_mount(self) -> None:
-        mount, m = self.mount, self.model
-        if mount == "plane" and not (self.half_width and self.half_width > 0):
-            raise ProblemError("a plane board needs half_width: b [m] > 0 (|y| <= b)", key="half_width")
-        if mount == "cylinder" and not (self.height and self.height > 0):
-            raise ProblemError("a cylinder needs height: h [m] > 0", key="height")
-        if mount == "sites" and self.sites is None:
-            raise ProblemError("mount: sites needs a sites: list of candidate points", key="sites")
-        if mount != "sphere" and m == "9" and mount != "sites":
-            raise ProblemError(
-                f"model 9 needs u and r with disjoint coordinate supports; its exact enumeration is implemented "
-                f"on the sphere (and on candidate sites, which are filtered), not on mount: {mount}", key="model")
-        if mount not in ("sphere", "sites") and m == "11":
-            raise ProblemError(
-                f"model 11 assumes u.r = 0 for every sensor, which only tangent axes on the sphere guarantee; "
-                f"not available on mount: {mount}", key="model")
-        if self.symmetry is not None:
-            self._check_symmetry()
-        if self.max_per_face is not None:
-            if mount != "cube":
-                raise ProblemError("max_per_face applies to mount: cube only", key="max_per_face")
-            if self.max_per_face < 1 or 6 * self.max_per_face < self.n_units:
-                raise ProblemError(f"max_per_face = {self.max_per_face} leaves room for at most "
-                                   f"{6 * max(self.max_per_face, 0)} units on the six faces, the problem has "
-                                   f"{self.n_units}", key="max_per_face")
-        if self.max_pieces < 1:
-            raise ProblemError(f"max_pieces must be >= 1, got {self.max_pieces}", key="max_pieces")
-        for i, (d, beta) in enumerate(self.keep_out):
-            if len(d) != 3 or not np.linalg.norm(d) > 0 or not 0 < beta < 180:
-                raise ProblemError(f"a keep-out cone needs a non-zero direction and 0 < angle_deg < 180, got "
-                                   f"{d!r}, {beta!r}", key=f"keep_out[{i}]")
-        if self.min_separation is not None:
-            if not (self.min_separation > 0 and math.isfinite(self.min_separation)):
-                raise ProblemError(f"min_separation must be a positive length [m], got {self.min_separation!r}",
-                                   key="min_separation")
-            why = None
-            if mount != "sites":
-                why = separation_infeasible(self.min_separation, self.n_units, mount, size=self.size,
-                                            radius=self.mount_radius, half_width=self.half_width)
-            if why:
-                raise ProblemError(f"no layout of {self.n_units} units can keep min_separation = "
-                                   f"{self.min_separation:g} m: {why}", key="min_separation")
-        if mount == "sites":
-            if self.symmetry is not None:
-                raise ProblemError("symmetry is not available with mount: sites", key="symmetry")
-            if self.n_units > self.sites.m:
-                raise ProblemError(f"the site list has {self.sites.m} sites, it cannot hold {self.n_units} "
-                                   f"{self.units} units (n = {self.n})", key="sites")
-            total = count_selections(self.sites, self.n_units)
-            if total > MAX_SELECTIONS:
-                raise ProblemError(f"{total} selections of {self.n_units} of the {self.sites.m} sites are too many "
-                                   f"for exact enumeration (limit {MAX_SELECTIONS})", key="sites")
-            if any(len(a) != self.unit_size for sets in self.sites.axes for a in sets):
-                raise ProblemError(f"every allowed axis set of a site must hold {self.unit_size} axes "
-                                   f"({self.units} units)", key="sites")
-            if self.objective_terms - {"p_gdop", "w_gdop", "gdop"} or self.constraints or self.isolable:
-                raise ProblemError("mount: sites supports p_gdop, w_gdop and gdop objectives without index "
-                                   "constraints in this version", key="objective")
+        """Every mount-related check, made by the mount (:meth:`layout_opt.geometry.registry.Mount.check`):
+        its keys, the models it keeps exact, symmetry, max_per_face, keep-out cones, min_separation and
+        its packing bound, the site list."""
+        try:
+            self.mounting.check(self)
+        except MountError as exc:
+            raise ProblemError(str(exc), key=exc.key) from None
 
     def _check_symmetry(self) -> None:
-        from .geometry.orbits import orbit_types
-        from .geometry.symmetry import point_group
-
-        if self.mount != "sphere":
-            raise ProblemError(f"symmetry is implemented on the sphere only, not on mount: {self.mount}",
-                               key="symmetry")
         try:
-            point_group(self.symmetry)
-        except ValueError as exc:
-            raise ProblemError(str(exc), key="symmetry") from None
-        if self.model == "9" and self.units == "triaxial":
-            return
-        if not self._symmetric_pieces_raw():
-            sizes = {orbit_types(self.symmetry, self.units, self.axes)[i].size for i in self._allowed_types()}
-            n_max = max(48, 2 * self.n)
-            reach = {0}
-            for _ in range(n_max):
-                reach |= {r + z for r in reach for z in sizes if r + z <= n_max // self.unit_size}
-            counts = sorted(self.unit_size * r for r in reach if r > 0)
-            listed = ", ".join(map(str, counts)) if counts else "none"
-            raise ProblemError(
-                f"n = {self.n} is not a sum of orbit sizes x unit size for {self.units} units with {self.axes} "
-                f"axes under {self.symmetry}" + (" that model 9 keeps exact" if self.model == "9" else "")
-                + f"; possible n up to {max(48, 2 * self.n)}: {listed}", key="n")
+            self.mounting.check_symmetry(self)
+        except MountError as exc:
+            raise ProblemError(str(exc), key=exc.key) from None
+
+    @property
+    def mounting(self) -> Mount:
+        """The mount of this problem from the mount registry (its checks, pieces, radius, notes, drawing)."""
+        return mount_of(self)
 
     @property
     def unit_size(self) -> int:
-        return {"single": 1, "dual": 2, "triaxial": 3}[self.units]
+        return UNIT_SIZES[self.units]
 
     @property
     def n_units(self) -> int:
@@ -330,9 +247,7 @@ class DesignProblem:
     @property
     def mount_radius(self) -> float:
         """Largest |r| [m] on the mount (for sites: the farthest site)."""
-        if self.mount == "sites":
-            return float(max(np.linalg.norm(p) for p in self.sites.points))
-        return mount_radius(self.mount, self.size, half_width=self.half_width, height=self.height)
+        return self.mounting.radius
 
     @property
     def mount_constraints(self) -> MountConstraints:
@@ -359,46 +274,7 @@ class DesignProblem:
                 "model 11's effective indices were optimised (model 12's bound is only approached as an "
                 "infimum by layouts with u.r != 0)"
             )
-        if self.model == "9" and self.units == "single" and self.mount == "sphere" and self.symmetry is None:
-            done, total = self.pattern_counts()
-            out.append(
-                "model 9 is exact only with every squared-rate coefficient zero: each single sensor is a face "
-                "type (r = +-a e_k, u in the orthogonal coordinate plane) or a ring type (r on the great circle "
-                "orthogonal to e_k, u = e_k); the type-count patterns up to the octahedral group were searched "
-                f"most balanced first: {done} of {total}"
-                + (" (all: exact)" if done == total else " (not all: a value above the bound is the best found, "
-                   "not a proof)")
-            )
-        if self.mount == "cube":
-            done, total = self.pattern_counts()
-            out.append(
-                "cube: each unit's face is a discrete choice; face-count patterns up to the cube's 48 symmetries "
-                f"were enumerated and searched most balanced first: {done} of {total}"
-                + (" (all)" if done == total else "") + "; in-face positions in [-1, 1]^2 (edges and corners "
-                "included), bound with the corner radius sqrt(3) a"
-            )
-        if self.mount == "plane":
-            out.append("plane board: " + plane_resolution_note(self.units, self.axes))
-        if self.mount == "cylinder":
-            out.append("cylinder: units on the lateral surface (end caps not used); bound with the corner radius "
-                       "sqrt(R^2 + h^2/4)")
-        if self.symmetry is not None:
-            done, total = self.pattern_counts()
-            out.append(
-                f"symmetry {self.symmetry}: the layout is a union of orbits of seed units; each orbit type's seed "
-                "is restricted to the fixed set of its stabiliser; orbit combinations holding n sensors searched "
-                f"(most free parameters first): {done} of {total}"
-            )
-        if self.mount == "sites":
-            out.append("sites: every selection of distinct sites with one allowed axis set each was evaluated "
-                       "(exact enumeration): the best is the global optimum over the site list")
-        if self.model == "9" and self.units == "dual" and self.symmetry is None:
-            out.append(
-                "model 9 is exact only with every squared-rate coefficient zero; for dual units this puts "
-                "each unit at a face point +-a e_k with both axes in the orthogonal coordinate plane; all "
-                "face-point multisets up to the octahedral group were searched by branch and bound "
-                "(exact angle-independent 6-column floors)"
-            )
+        out += self.mounting.notes(self)
         return tuple(out)
 
     @property
@@ -409,7 +285,7 @@ class DesignProblem:
             out.append(("sensitivity", self.sensitivity))
         if self.isolable is not None:
             out.append(("isolable", self.isolable))
-        if self.mount_constraints.active and self.mount != "sites":
+        if self.mount_constraints.active and not self.mounting.enumerated:
             out.append(("mount", self.mount_constraints))
         return tuple(out)
 
@@ -417,7 +293,7 @@ class DesignProblem:
     def n_constraint_rows(self) -> int:
         """Rows of c(theta) <= 0: one per epsilon constraint, N + 1 for the isolability constraint."""
         rows = len(self.constraints) + (self.n + 1 if self.isolable is not None else 0)
-        if self.mount != "sites":
+        if not self.mounting.enumerated:
             rows += self.mount_constraints.n_rows(self.n)
         return rows
 
@@ -458,42 +334,6 @@ class DesignProblem:
     def sphere_param(self) -> SphereParameterisation:
         return SphereParameterisation(self.n, self.size, self.units, self.axes)
 
-    def _symmetric_pieces_raw(self) -> list[SubProblem]:
-        """Every orbit combination holding n sensors (model 9: only orbit types that keep it exact)."""
-        from .geometry.orbits import SymmetricParameterisation, orbit_combinations, orbit_types
-
-        types = orbit_types(self.symmetry, self.units, self.axes)
-        allowed = self._allowed_types()
-        out = []
-        for combo in orbit_combinations(self.symmetry, self.units, self.axes, self.n):
-            if not set(combo) <= allowed:
-                continue
-            par = SymmetricParameterisation(self.n, self.size, self.units, self.axes, self.symmetry, combo)
-            label = f"{self.symmetry} orbits " + " + ".join(f"{types[i].size}[type {i}]" for i in combo)
-            out.append(SubProblem(label, par, self.compiled_model, self._bound_traces()))
-        return out
-
-    def _allowed_types(self) -> set[int]:
-        """Orbit types usable for this problem (model 9: those whose members keep it exact)."""
-        from .geometry.orbits import SymmetricParameterisation, orbit_types
-        from .model import evaluate_model
-
-        types = orbit_types(self.symmetry, self.units, self.axes)
-        allowed = set(range(len(types)))
-        if self.model == "9":
-            # a type is kept when its members are model-9 exact at random parameters: the squared-rate
-            # coefficients are algebraic in the parameters, so vanishing at random points means vanishing
-            # on the whole (irreducible) family with probability 1
-            rng = np.random.default_rng(12345)
-            keep = set()
-            for i, t in enumerate(types):
-                par = SymmetricParameterisation(self.unit_size * t.size, self.size, self.units, self.axes,
-                                                self.symmetry, (i,))
-                if all(evaluate_model(par.layout(par.random(rng)), "9").valid for _ in range(3)):
-                    keep.add(i)
-            allowed = keep
-        return allowed
-
     def _bound_traces(self) -> float:
         b = self.bound_indices()
         return float(sum(w * b[k] ** 2 for k, w in self.objective)) if self.objective_terms <= set(b) else -math.inf
@@ -513,47 +353,7 @@ class DesignProblem:
         return pieces[: self.max_pieces]
 
     def _pieces_uncached(self) -> tuple[SubProblem, ...]:
-        if self.mount == "sites":
-            return ()
-        if self.symmetry is not None:
-            return tuple(self._symmetric_pieces_raw())
-        floor = self._bound_traces()
-        if self.mount == "cube":
-            out = []
-            for counts in cube_face_patterns(self.n_units, max_per_face=self.max_per_face):
-                par = CubeParameterisation(self.n, self.size, self.units, self.axes, faces_of_counts(counts))
-                label = "cube faces " + " ".join(f"{FACE_NAMES[f]}:{c}" for f, c in enumerate(counts) if c)
-                out.append(SubProblem(label, par, self.compiled_model, floor))
-            return tuple(out)
-        if self.mount == "plane":
-            par = PlaneParameterisation(self.n, self.size, self.half_width, self.units, self.axes)
-            return (SubProblem("plane", par, self.compiled_model, -math.inf),)
-        if self.mount == "cylinder":
-            par = CylinderParameterisation(self.n, self.size, self.height, self.units, self.axes)
-            return (SubProblem("cylinder", par, self.compiled_model, -math.inf),)
-        if self.model == "9" and self.units == "single":
-            out = []
-            for counts in model9_single_patterns(self.n):
-                par = Model9SinglePattern(types_of_counts(counts), self.size)
-                label = "types " + " ".join(f"{_TYPE_NAMES[t]}:{c}" for t, c in enumerate(counts) if c)
-                out.append(SubProblem(label, par, "9", floor))
-            return tuple(out)
-        return self._sphere_pieces()
-
-    def _sphere_pieces(self) -> tuple[SubProblem, ...]:
-        if self.model == "9":
-            pieces = []
-            for pts in face_patterns(self.n // 2):
-                pat = FacePattern(points=pts, size=self.size)
-                six = _pattern_indices(pat)
-                floor = sum(w * six[k] ** 2 for k, w in self.objective)
-                if not math.isfinite(floor):
-                    continue  # the 6-column indices are infinite for every angle: not observable
-                if any(six[k] > mx for k, mx in self.constraints):
-                    continue  # even the 6-column index violates a constraint: infeasible piece
-                pieces.append(SubProblem("faces " + " ".join(_FACE_NAMES[c] for c in pts), pat, "9", floor))
-            return tuple(sorted(pieces, key=lambda s: s.floor))
-        return (SubProblem("sphere", self.sphere_param(), self.compiled_model, -math.inf),)
+        return self.mounting.pieces(self)
 
     # -- certificates ---------------------------------------------------------------------------
     def bound_indices(self) -> dict[str, float]:
@@ -619,52 +419,9 @@ class DesignProblem:
         }
 
     def _mount_dict(self) -> dict:
-        out: dict = {"size": self.size}
-        if self.mount == "plane":
-            out["half_width"] = self.half_width
-        if self.mount == "cylinder":
-            out["height"] = self.height
-        if self.mount == "sites":
-            out["sites"] = [{"point": list(p), "axes": [list(map(list, a)) for a in sets]}
-                            for p, sets in zip(self.sites.points, self.sites.axes, strict=True)]
-        return out
-
-
-_FACE_NAMES = ("+x", "-x", "+y", "-y", "+z", "-z")
-_TYPE_NAMES = ("+x", "-x", "+y", "-y", "+z", "-z", "ring-x", "ring-y", "ring-z")
+        return self.mounting.to_dict()
 
 
 @functools.lru_cache(maxsize=32)
 def _all_pieces(problem: DesignProblem) -> tuple[SubProblem, ...]:
     return problem._pieces_uncached()
-
-
-def plane_resolution_note(units: str, axes: str) -> str:
-    """Which unknowns a planar array (z = 0) resolves under each model, from ranks of a generic layout."""
-    from .geometry.mounts import PlaneParameterisation
-    from .model import MODELS, evaluate_model
-
-    k = {"single": 1, "dual": 2, "triaxial": 3}[units]
-    n = 12 * k
-    par = PlaneParameterisation(n, 1.0, 0.7, units, axes)
-    lay = par.layout(par.random(np.random.default_rng(7)))
-    parts = []
-    for m in ("6", "9", "12"):
-        rep = evaluate_model(lay, m)
-        names = MODELS[m].unknowns
-        bad = [u for u, ok in zip(names, rep.identifiable, strict=True) if not ok]
-        parts.append(f"model {m}: rank {rep.rank} of {len(names)}"
-                     + (f", not identifiable: {', '.join(bad)}" if bad else ", all identifiable"))
-    return (f"generic {units} units with {axes} axes (z = 0 for every r): " + "; ".join(parts)
-            + " (with r_z = 0 the w_y w_z column u_z r_y equals the alpha_x column (r x u)_x = r_y u_z, and "
-            "the w_x w_z column u_z r_x equals minus the alpha_y column; in-plane axes, u_z = 0, leave f_z and "
-            "alpha_x, alpha_y unobserved)")
-
-
-def _pattern_indices(pat: FacePattern) -> dict[str, float]:
-    """The 6-column indices of a face pattern (angle-independent, see geometry.faces)."""
-    lay = pat.layout(np.tile([1.0, 0.0], len(pat.points)))
-    j = np.concatenate([lay.axes, np.cross(lay.positions / lay.size, lay.axes)], axis=1)
-    ind = gdop_indices(j)
-    return {"p_gdop": ind.p_gdop, "w_gdop": ind.w_gdop, "gdop": ind.gdop}
-

@@ -108,16 +108,14 @@ def _write(out: Path, result, data: dict) -> None:
             write_layout(tmp / "layout.yaml", result.best_layout)
             title = (f"{result.problem.name}: best of {len(result.starts)} starts, "
                      f"{result.problem.objective_name} = {result.best.objective:.6f} (model {result.problem.model})")
-            mount = {"mount": result.problem.mount, "size": result.problem.size,
-                     "half_width": result.problem.half_width, "height": result.problem.height}
-            save_figure(layout_figure(result.best_layout, title=title, mount=mount), tmp / "layout.png")
+            save_figure(layout_figure(result.best_layout, title=title, mount=result.problem.mounting),
+                        tmp / "layout.png")
         save_figure(starts_figure(result), tmp / "starts.png")
 
 
 def _summary(result, data: dict, out: Path) -> str:
     prob = result.problem
-    where = {"sphere": "the sphere a", "cube": "the cube of half-side a", "plane": "the board of half-length a",
-             "cylinder": "the cylinder of radius a", "sites": "candidate sites, a"}[prob.mount]
+    where = prob.mounting.phrase
     sym = f", symmetry {prob.symmetry}" if prob.symmetry else ""
     lines = [f"problem {prob.name}: N = {prob.n} {prob.units} ({prob.axes} axes) on {where} = {prob.size:g} m{sym}, "
              f"model {prob.model}, objective {prob.objective_name}"]

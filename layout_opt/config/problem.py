@@ -41,6 +41,8 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ..errors import InputError
+from ..geometry.registry import MOUNT_KEYS, MOUNT_NAMES, MOUNTS
+from ..geometry.units import UNIT_SIZES
 from ..problem import DesignProblem, ProblemError
 from .common import as_file_name, as_nonnegative, as_positive, as_vector3, read_yaml_mapping, validate_model
 
@@ -149,7 +151,7 @@ class ProblemFile(BaseModel):
     description: str = ""
     n: int = Field(ge=1)
     size: Any
-    mount: Literal["sphere", "cube", "plane", "cylinder", "sites"] = "sphere"
+    mount: Literal[MOUNT_NAMES] = "sphere"  # the mount registry's names (layout_opt.geometry.registry)
     half_width: Any = None
     height: Any = None
     sites: list[SiteSpec] | None = None
@@ -246,8 +248,10 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
     if len(iso) > 1:
         raise InputError("at most one isolable constraint", file=file, key="constraints")
     sites = _sites(spec, file) if spec.sites is not None else None
-    if spec.sites is not None and spec.mount != "sites":
-        raise InputError("sites: applies to mount: sites only", file=file, key="sites")
+    for key in MOUNT_KEYS:  # a mount's own keys (half_width, height, sites) are an error on other mounts
+        if getattr(spec, key) is not None and key not in MOUNTS[spec.mount].keys:
+            owners = ", ".join(name for name, cls in MOUNTS.items() if key in cls.keys)
+            raise InputError(f"{key}: applies to mount: {owners} only", file=file, key=key)
     try:
         problem = DesignProblem(
             name=spec.name, n=spec.n, size=spec.size, units=spec.units, axes=spec.axes, model=spec.model,
@@ -285,7 +289,7 @@ def _sites(spec: ProblemFile, file: str | None):
 
     from ..geometry.sites import SiteSet, default_site_axes
 
-    k = {"single": 1, "dual": 2, "triaxial": 3}[spec.units]
+    k = UNIT_SIZES[spec.units]
     points, axes = [], []
     for i, site in enumerate(spec.sites):
         points.append(tuple(site.point))

@@ -1,5 +1,6 @@
 """Mounts, parameterisations theta -> layout and sensor units (pure numerics, no I/O)."""
 
+from .base import MountError, Parameterisation, SubProblem
 from .faces import FACE_POINTS, FacePattern, face_patterns, octahedral_group, pattern_floor
 from .sphere import BOX, SphereParameterisation
 from .units import ALLOWED_AXES, AXIS_KINDS, UNIT_SIZES, check_units
@@ -10,6 +11,9 @@ __all__ = [
     "BOX",
     "FACE_POINTS",
     "FacePattern",
+    "MountError",
+    "Parameterisation",
+    "SubProblem",
     "SphereParameterisation",
     "UNIT_SIZES",
     "check_units",

@@ -29,7 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["MountConstraints", "separation_infeasible", "constraint_report"]
+__all__ = ["MountConstraints", "separation_infeasible", "constraint_report", "cap_packing", "disc_packing",
+           "ball_packing"]
 
 
 @dataclass(frozen=True)
@@ -107,25 +108,50 @@ def constraint_report(cons: MountConstraints, positions: np.ndarray) -> dict:
 
 def separation_infeasible(d: float, n_units: int, mount: str, *, size: float, radius: float,
                           half_width: float | None = None) -> str | None:
-    """Why ``n_units`` points at mutual distance >= d cannot fit on the mount (None if no proof)."""
+    """Why ``n_units`` points at mutual distance >= d cannot fit on the mount (None if no proof).
+
+    The mount's own packing bound (:meth:`layout_opt.geometry.registry.Mount.packing`) with these
+    dimensions: the spherical-cap bound on the sphere, the disc bound on a board, the ball bound otherwise.
+    """
     if n_units < 2 or d <= 0:
         return None
-    if mount == "sphere":
-        if d > 2 * size:
-            return f"two points of a sphere of radius {size:g} m are at most {2 * size:g} m apart"
-        gamma = 2 * math.asin(d / (2 * size))
-        cap = 1 - math.cos(gamma / 2)
-        m_max = math.floor(2 / cap + 1e-12)
-        if n_units > m_max:
-            return (f"spherical-cap packing bound: caps of angular radius {math.degrees(gamma / 2):.4g} deg are "
-                    f"disjoint, so at most {m_max} units fit on the sphere of radius {size:g} m, not {n_units}")
+    from .registry import MOUNTS
+
+    if mount not in MOUNTS:
+        raise ValueError(f"unknown mount {mount!r}")
+    return MOUNTS[mount].packing(d, n_units, size=size, radius=radius, half_width=half_width)
+
+
+def cap_packing(d: float, n_units: int, size: float) -> str | None:
+    """Spherical-cap bound on the sphere of radius ``size`` [m] (module docstring)."""
+    if n_units < 2 or d <= 0:
         return None
-    if mount == "plane" and half_width is not None:
-        m_max = math.floor((2 * size + d) * (2 * half_width + d) / (math.pi * d * d / 4) + 1e-12)
-        if n_units > m_max:
-            return (f"disc packing bound: discs of radius d/2 = {d / 2:g} m are disjoint inside the "
-                    f"{2 * size + d:g} x {2 * half_width + d:g} m rectangle, so at most {m_max} units fit, "
-                    f"not {n_units}")
+    if d > 2 * size:
+        return f"two points of a sphere of radius {size:g} m are at most {2 * size:g} m apart"
+    gamma = 2 * math.asin(d / (2 * size))
+    cap = 1 - math.cos(gamma / 2)
+    m_max = math.floor(2 / cap + 1e-12)
+    if n_units > m_max:
+        return (f"spherical-cap packing bound: caps of angular radius {math.degrees(gamma / 2):.4g} deg are "
+                f"disjoint, so at most {m_max} units fit on the sphere of radius {size:g} m, not {n_units}")
+    return None
+
+
+def disc_packing(d: float, n_units: int, a: float, b: float) -> str | None:
+    """Disc bound on the board 2a x 2b [m] (module docstring)."""
+    if n_units < 2 or d <= 0:
+        return None
+    m_max = math.floor((2 * a + d) * (2 * b + d) / (math.pi * d * d / 4) + 1e-12)
+    if n_units > m_max:
+        return (f"disc packing bound: discs of radius d/2 = {d / 2:g} m are disjoint inside the "
+                f"{2 * a + d:g} x {2 * b + d:g} m rectangle, so at most {m_max} units fit, "
+                f"not {n_units}")
+    return None
+
+
+def ball_packing(d: float, n_units: int, radius: float) -> str | None:
+    """Ball bound for any mount inside the ball of radius ``radius`` [m] (module docstring)."""
+    if n_units < 2 or d <= 0:
         return None
     if d > 2 * radius:
         return f"every point of the mount is within {radius:g} m of the centre, so at most {2 * radius:g} m apart"

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import Layout, gdop_indices, lower_bounds
+from .base import LayoutMap
 from .sphere import BOX
 
 __all__ = ["FACE_POINTS", "FacePattern", "face_patterns", "pattern_floor", "octahedral_group"]
@@ -81,16 +82,12 @@ def _six(layout: Layout) -> np.ndarray:
     return np.concatenate([layout.axes, np.cross(x, layout.axes)], axis=1)
 
 
-class AngleTorus:
+class AngleTorus(LayoutMap):
     """Shared methods of parameterisations by one in-plane angle per unit, each a 2-vector (c, s) read as
     its direction (theta in R^(2m), the angle torus T^m): needs ``size``, ``n_params`` and ``arrays``."""
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return np.full(self.n_params, -BOX), np.full(self.n_params, BOX)
-
-    def layout(self, theta: np.ndarray, *, name: str = "optimised", meta: dict | None = None) -> Layout:
-        pos, ax = self.arrays(theta)
-        return Layout(name=name, size=self.size, positions=pos, axes=ax, meta=meta or {})
 
     def normalise(self, theta: np.ndarray) -> np.ndarray:
         t = np.asarray(theta, dtype=float).reshape(-1, 2)

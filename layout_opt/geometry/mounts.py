@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import Layout
+from .base import LayoutMap
 from .sphere import BOX, SphereParameterisation, _Ops
 from .units import UNIT_SIZES, check_units
 
@@ -49,7 +50,7 @@ def _axis_params(units: str, axes: str) -> int:
     return 3
 
 
-class _Mounted:
+class _Mounted(LayoutMap):
     """Shared plumbing: per unit ``n_pos`` position parameters then the axis vectors."""
 
     n: int
@@ -116,10 +117,6 @@ class _Mounted:
         x = ca.vertcat(*[ca.horzcat(*[v[i] for i in range(3)]) for v in xs])
         u = ca.vertcat(*[ca.horzcat(*[v[i] for i in range(3)]) for v in us])
         return x, u
-
-    def layout(self, theta: np.ndarray, *, name: str = "optimised", meta: dict | None = None) -> Layout:
-        pos, ax = self.arrays(theta)
-        return Layout(name=name, size=self.size, positions=pos, axes=ax, meta=meta or {})
 
     def _theta(self, pos_params: np.ndarray, ax: np.ndarray) -> np.ndarray:
         m, q = self.unit_size, self.per_point
@@ -310,16 +307,11 @@ class CylinderParameterisation(_Mounted):
 
 
 def mount_radius(mount: str, size: float, *, half_width: float | None = None, height: float | None = None) -> float:
-    """The largest |r| [m] a point of the mount can have (the bounding radius R)."""
-    if mount == "sphere":
-        return size
-    if mount == "cube":
-        return math.sqrt(3.0) * size
-    if mount == "plane":
-        return math.hypot(size, half_width)
-    if mount == "cylinder":
-        return math.hypot(size, 0.5 * height)
-    raise ValueError(f"unknown mount {mount!r}")
+    """The largest |r| [m] a point of the mount can have (the bounding radius R; see
+    :attr:`layout_opt.geometry.registry.Mount.radius`)."""
+    from .registry import mount_from_fields
+
+    return mount_from_fields(mount, size, half_width=half_width, height=height).radius
 
 
 # -- the cube's discrete part -----------------------------------------------------------------------------

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import Layout
+from .base import LayoutMap
 from .sphere import BOX
 from .symmetry import PointGroup, candidate_units, point_group
 from .units import UNIT_SIZES, check_units
@@ -240,7 +241,7 @@ def orbit_combinations(group_name: str, units: str, axes: str, n: int) -> list[t
 
 
 @dataclass(frozen=True)
-class SymmetricParameterisation:
+class SymmetricParameterisation(LayoutMap):
     """The union of the orbits of seed units of the given orbit types (sphere of radius ``size``).
 
     theta per seed: coordinates in the point basis, then in the axes basis. Sensors come orbit by
@@ -344,10 +345,6 @@ class SymmetricParameterisation:
         xs, us = self._map(theta, ca)
         return ca.horzcat(*xs).T, ca.horzcat(*us).T
 
-    def layout(self, theta: np.ndarray, *, name: str = "optimised", meta: dict | None = None) -> Layout:
-        pos, ax = self.arrays(theta)
-        return Layout(name=name, size=self.size, positions=pos, axes=ax, meta=meta or {})
-
     def normalise(self, theta: np.ndarray) -> np.ndarray:
         """Coordinates of the normalised seed (p^ and orthonormal axes projected back on the bases)."""
         theta = np.asarray(theta, dtype=float)
@@ -374,8 +371,42 @@ class SymmetricParameterisation:
         raise ValueError("could not draw a non-degenerate symmetric start")  # pragma: no cover
 
     def from_layout(self, layout: Layout, *, tol: float = 1e-5) -> np.ndarray:
-        raise ValueError("reference layouts are not evaluated on symmetric parameterisations (drop symmetry: "
-                         "to check a layout's stationarity)")
+        """The normalised theta of a layout that is this union of orbits, sensors in this order (orbit by
+        orbit, image by image, as :meth:`arrays` numbers them); ValueError otherwise.
+
+        Each orbit's seed is its first unit mapped back by its coset representative: the point's
+        coordinates in the point basis, the axes' in the axes basis (linear mode), or for a Cayley
+        frame U = R U0 the rotation R = U U0^T read back by the inverse Cayley map
+        [omega / 2]x = (R - I)(R + I)^-1.
+        """
+        if layout.n != self.n:
+            raise ValueError(f"the layout has {layout.n} accelerometers, the problem {self.n}")
+        mats = point_group(self.group).matrices
+        k = self.unit_size
+        theta: list[float] = []
+        row = 0
+        with np.errstate(all="ignore"):
+            for t in self._types:
+                g0 = mats[t.cosets[0]]
+                p = g0.T @ (layout.positions[row] / self.size)
+                cols = [g0.T @ layout.axes[row + j] for j in range(k)]
+                theta += list(np.array(t.point_basis).reshape(-1, 3) @ p)
+                if t.n_axes and t.axes_mode == "rotation":
+                    rot = np.array(cols).T @ np.array(t.rep_axes)  # R = U U0^T (U0 rows orthonormal)
+                    kx = (rot - np.eye(3)) @ np.linalg.pinv(rot + np.eye(3))
+                    omega = 2 * np.array([kx[2, 1], kx[0, 2], kx[1, 0]])
+                    theta += list(np.array(t.axes_basis).reshape(-1, 3) @ omega)
+                elif t.n_axes:
+                    theta += list(np.array(t.axes_basis).reshape(-1, 3 * k) @ np.concatenate(cols))
+                row += k * t.size
+            th = self.normalise(np.array(theta, dtype=float))
+            pos, ax = self.arrays(th)
+            cos = np.abs(np.einsum("ij,ij->i", ax, layout.axes))
+        if (not (np.all(np.isfinite(th)) and np.all(np.isfinite(pos)) and np.all(np.isfinite(cos)))
+                or np.max(np.abs(pos - layout.positions)) > tol * self.size or np.min(cos) < 1 - tol):
+            raise ValueError(f"the layout is not the union of orbits {self.describe()} (sensors orbit by orbit, "
+                             "image by image)")
+        return th
 
     def describe(self) -> str:
         tt = self._types

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import Layout, observation_matrix, rate_coefficients
+from .units import UNIT_SIZES
 
 __all__ = ["SiteSet", "default_site_axes", "enumerate_sites", "SitesResult", "count_selections"]
 
@@ -72,7 +73,11 @@ def count_selections(sites: SiteSet, n_units: int) -> int:
 
 @dataclass(frozen=True)
 class SitesResult:
+    """The exact optimum over a site list: ``selection`` the candidate index per unit, ``sites`` the site
+    index per unit, ``layout`` its layout (the site indices also in its file metadata, ``meta: {sites}``)."""
+
     selection: tuple[int, ...]  # candidate indices (one per unit)
+    sites: tuple[int, ...]  # site index per unit
     traces_objective: float
     layout: Layout
     evaluated: int
@@ -107,7 +112,7 @@ def enumerate_sites(sites: SiteSet, n: int, units: str, size: float, model: str,
     import time
 
     t0 = time.perf_counter()
-    k = {"single": 1, "dual": 2, "triaxial": 3}[units]
+    k = UNIT_SIZES[units]
     m_units = n // k
     site, pos, ax = sites.candidates()
     keep = np.ones(len(site), dtype=bool)
@@ -173,8 +178,10 @@ def enumerate_sites(sites: SiteSet, n: int, units: str, size: float, model: str,
     if best_sel is None:
         raise ValueError("no selection of the sites satisfies the constraints with a finite objective")
     sel = list(best_sel)
+    chosen = tuple(int(site[c]) for c in sel)
+    # the site indices go under the layout file's free ``meta:`` mapping (a top-level key would not load back)
     layout = Layout(name=name, size=size, positions=np.repeat(pos[sel], k, axis=0), axes=ax[sel].reshape(-1, 3),
                     meta={"status": "optimised", "source": "exact enumeration over the candidate sites",
-                          "sites": [int(site[c]) for c in sel]})
-    return SitesResult(selection=tuple(best_sel), traces_objective=best_f, layout=layout, evaluated=evaluated,
-                       ties=ties, time_s=time.perf_counter() - t0)
+                          "meta": {"sites": list(chosen)}})
+    return SitesResult(selection=tuple(best_sel), sites=chosen, traces_objective=best_f, layout=layout,
+                       evaluated=evaluated, ties=ties, time_s=time.perf_counter() - t0)

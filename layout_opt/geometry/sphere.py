@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import Layout
+from .base import LayoutMap
 from .units import UNIT_SIZES, check_units
 
 __all__ = ["SphereParameterisation", "BOX"]
@@ -63,7 +64,7 @@ _BODY = np.eye(3)
 
 
 @dataclass(frozen=True)
-class SphereParameterisation:
+class SphereParameterisation(LayoutMap):
     """N sensing axes in ``units`` on the sphere |r| = a, axes of kind ``axes``.
 
     Parameters
@@ -165,10 +166,6 @@ class SphereParameterisation:
 
         xs, us = self._map(theta, _Ops(True))
         return ca.horzcat(*xs).T, ca.horzcat(*us).T
-
-    def layout(self, theta: np.ndarray, *, name: str = "optimised", meta: dict | None = None) -> Layout:
-        pos, ax = self.arrays(theta)
-        return Layout(name=name, size=self.size, positions=pos, axes=ax, meta=meta or {})
 
     # -- starts and normal form --------------------------------------------------------------
     def normalise(self, theta: np.ndarray) -> np.ndarray:

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .units import UNIT_SIZES
+
 __all__ = [
     "PointGroup",
     "point_group",
@@ -327,7 +329,7 @@ def candidate_units(group: PointGroup, units: str, *, tangent: bool = False, ali
             if not any(np.min(np.linalg.norm(group.matrices @ q - p, axis=1)) < 1e-9 for q in reps):
                 reps.append(p)
         points = reps
-    k = {"single": 1, "dual": 2, "triaxial": 3}[units]
+    k = UNIT_SIZES[units]
     out: list[tuple[np.ndarray, np.ndarray]] = []
     for p in points:
         if aligned:
@@ -365,7 +367,7 @@ def _achievable(name: str, units: str, tangent: bool, seed: int) -> tuple[int, .
 
 def possible_counts(group: PointGroup, units: str, *, n_max: int, tangent: bool = False) -> list[int]:
     """Sensor counts N <= n_max reachable as a union of orbits (N = unit size x sum of orbit sizes)."""
-    k = {"single": 1, "dual": 2, "triaxial": 3}[units]
+    k = UNIT_SIZES[units]
     sizes = achievable_orbit_sizes(group, units, tangent=tangent)
     reach = {0}
     for _ in range(n_max):

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry import FacePattern
 from ..model import Layout
 from ..problem import DesignProblem, SubProblem
 from .multistart import piece_point, run_starts, start_seeds
@@ -77,7 +76,7 @@ def optimize(
     opts = check_options(solver, options, n_constraints=problem.n_constraint_rows)
     seeds = start_seeds(seed, starts)
     t0 = time.perf_counter()
-    if problem.mount == "sites":
+    if problem.mounting.enumerated:  # candidate sites: exact enumeration instead of smooth pieces
         return _optimize_sites(problem, solver, opts, seed, starts, workers, t0)
     done, interrupted = run_starts(problem, solver, opts, seeds, workers=workers, progress=progress)
     elapsed = time.perf_counter() - t0
@@ -89,7 +88,7 @@ def optimize(
         meta = {"description": f"best of {len(done)} starts of layout-opt optimize ({solver}, seed {seed})",
                 "source": f"layout-opt optimize, problem {problem.name}",
                 "status": "optimised"}
-        m = {"single": 1, "dual": 2, "triaxial": 3}[problem.units]
+        m = problem.unit_size
         if m > 1:  # the layout file's unit grouping: consecutive sensors share a part
             meta["units"] = [[f"A{i + 1}" for i in range(k, k + m)] for k in range(0, problem.n, m)]
         layout = piece.param.layout(np.asarray(best.theta), name=problem.name, meta=meta)
@@ -161,7 +160,7 @@ def _optimize_sites(problem: DesignProblem, solver: str, opts: dict, seed: int, 
     start = StartResult(
         index=0, seed=int(seed), status=status,
         message=f"exact enumeration of {res.evaluated} selections ({res.ties} within 1e-9 of the optimum)",
-        objective=value, indices=ind, piece="sites " + " ".join(str(s) for s in res.layout.meta["sites"]),
+        objective=value, indices=ind, piece="sites " + " ".join(str(s) for s in res.sites),
         theta=tuple(float(c) for c in res.selection), grad_norm=0.0, max_violation=0.0, pieces_solved=1,
         pieces_pruned=0, iterations=0, evaluations=res.evaluated, time_s=res.time_s,
     )
@@ -200,29 +199,9 @@ class Stationarity:
 
 
 def piece_of_layout(problem: DesignProblem, layout: Layout) -> SubProblem:
-    from ..geometry.model9 import Model9SinglePattern
-    from ..geometry.mounts import CubeParameterisation
-
-    if problem.symmetry is not None or problem.mount == "sites":
-        raise ValueError("reference layouts are evaluated on the unconstrained parameterisation only "
-                         "(not with symmetry or mount: sites)")
-    if problem.mount == "cube":
-        faces = []
-        for x in layout.positions[:: problem.unit_size] / problem.size:
-            k = int(np.argmax(np.abs(x)))
-            faces.append(2 * k + (0 if x[k] > 0 else 1))
-        par = CubeParameterisation(problem.n, problem.size, problem.units, problem.axes, tuple(faces))
-        return SubProblem("cube", par, problem.compiled_model, -math.inf)
-    if problem.mount in ("plane", "cylinder"):
-        return problem.subproblems()[0]
-    if problem.model == "9" and problem.units == "single":
-        pat = Model9SinglePattern.of_layout(layout)
-        return SubProblem("types", pat, "9", -math.inf)
-    if problem.model == "9":
-        pat = FacePattern.of_layout(layout)
-        return SubProblem("faces " + " ".join(("+x", "-x", "+y", "-y", "+z", "-z")[c] for c in pat.points),
-                          FacePattern(points=pat.points, size=problem.size), "9", -math.inf)
-    return SubProblem("sphere", problem.sphere_param(), problem.compiled_model, -math.inf)
+    """The smooth piece of ``problem`` a layout lies on: the mount's own map
+    (:meth:`layout_opt.geometry.registry.Mount.piece_of_layout`; ValueError saying why it fits none)."""
+    return problem.mounting.piece_of_layout(problem, layout)
 
 
 def stationarity(problem: DesignProblem, layout: Layout) -> Stationarity:

@@ -15,18 +15,27 @@ _STATUS_COLOURS = {"converged": "tab:blue", "max_iterations": "tab:orange", "inf
                    "solver_error": "tab:purple"}
 
 
-def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount: dict | None = None) -> Figure:
+def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount=None) -> Figure:
     """3-D view of the layout on its mount; each sensing axis an arrow of ``arrow`` a.
 
-    ``mount`` is ``{"mount": "sphere" | "cube" | "plane" | "cylinder" | "sites", "size": a [m],
-    "half_width": b, "height": h}`` (default: the sphere |r| = a). Positions in millimetres; sensors
-    sharing a point (dual/triaxial units) get one dot.
+    ``mount`` is a mount of the registry (:mod:`layout_opt.geometry.registry`, e.g. ``problem.mounting``),
+    or a mapping ``{"mount": name, "size": a [m], "half_width": b, "height": h}``; default: the sphere
+    |r| = a. The mount draws itself (:meth:`~layout_opt.geometry.registry.Mount.drawing`). Positions in
+    millimetres; sensors sharing a point (dual/triaxial units) get one dot.
     """
+    from ..geometry.registry import mount_from_fields
+
     fig = new_figure(6.5, 6.0)
     ax = fig.add_subplot(1, 1, 1, projection="3d")
     a_mm = layout.size * 1e3
-    kind = (mount or {}).get("mount", "sphere")
-    ext = _draw_mount(ax, kind, mount or {}, a_mm)
+    if mount is None:
+        mount = mount_from_fields("sphere", layout.size)
+    elif isinstance(mount, dict):
+        mount = mount_from_fields(mount.get("mount", "sphere"), mount.get("size", layout.size),
+                                  half_width=mount.get("half_width"), height=mount.get("height"),
+                                  sites=mount.get("sites"))
+    kind = mount.name
+    ext = _draw_mount(ax, mount.drawing())
     pos = layout.positions * 1e3
     ax.scatter(pos[:, 0], pos[:, 1], pos[:, 2], color="k", s=25, depthshade=False, label="mounting point")
     d = layout.axes * a_mm * arrow
@@ -47,35 +56,16 @@ def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount: dict |
     return fig
 
 
-def _draw_mount(ax, kind: str, mount: dict, a_mm: float) -> float:
-    """Wireframe of the mount (grey); returns its half-extent [mm]."""
+def _draw_mount(ax, drawing) -> float:
+    """The mount's polylines (grey) and candidate points (hollow grey); returns its half-extent [mm]."""
     grey = {"color": "0.55", "linewidth": 0.8}
-    if kind == "cube":
-        for s1 in (-1, 1):
-            for s2 in (-1, 1):
-                t = np.array([-1, 1])
-                for k in range(3):
-                    pts = np.zeros((2, 3))
-                    i, j = [x for x in range(3) if x != k]
-                    pts[:, k], pts[:, i], pts[:, j] = t, s1, s2
-                    ax.plot(*(a_mm * pts.T), **grey)
-        return a_mm
-    if kind == "plane":
-        b_mm = (mount.get("half_width") or a_mm * 1e-3) * 1e3
-        xs = np.array([-a_mm, a_mm, a_mm, -a_mm, -a_mm])
-        ys = np.array([-b_mm, -b_mm, b_mm, b_mm, -b_mm])
-        ax.plot(xs, ys, np.zeros(5), **grey)
-        return max(a_mm, b_mm)
-    if kind == "cylinder":
-        h_mm = mount.get("height", 0.0) * 1e3
-        u, z = np.mgrid[0: 2 * np.pi: 40j, -0.5: 0.5: 5j]
-        ax.plot_wireframe(a_mm * np.cos(u), a_mm * np.sin(u), h_mm * z, **grey)
-        return max(a_mm, h_mm / 2)
-    if kind == "sites":
-        return a_mm
-    u, v = np.mgrid[0: 2 * np.pi: 40j, 0: np.pi: 20j]
-    ax.plot_wireframe(a_mm * np.cos(u) * np.sin(v), a_mm * np.sin(u) * np.sin(v), a_mm * np.cos(v), **grey)
-    return a_mm
+    for line in drawing.lines:
+        ax.plot(*(1e3 * np.asarray(line).T), **grey)
+    if len(drawing.points):
+        p = 1e3 * np.asarray(drawing.points)
+        ax.scatter(p[:, 0], p[:, 1], p[:, 2], s=40, facecolors="none", edgecolors="0.55", depthshade=False,
+                   label="candidate site")
+    return 1e3 * drawing.extent
 
 
 def starts_figure(result) -> Figure:

@@ -1,0 +1,840 @@
+"""The mount registry: every mount is one class that knows all of its own facts.
+
+A mount is where the units may sit. Each class below holds the mount's own parameters (frozen data) and
+knows, for a problem posed on it:
+
+* its **checks** (:meth:`Mount.check`): its own keys, the decoding models it keeps exact, symmetry,
+  ``max_per_face``, the mounting constraints and the packing bound that proves a separation impossible;
+* its **pieces** (:meth:`Mount.pieces`): the smooth sub-problems (:class:`~.base.SubProblem`) a start
+  visits, and the **layout -> piece** map (:meth:`Mount.piece_of_layout`) that optimise's references and
+  verify use;
+* its **bounding radius** R (:attr:`Mount.radius`), from which the closed-form bound takes rho = R / a;
+* its **box bounds** (:meth:`Mount.box_bounds`): the geometric bounds of a piece's theta (cube edges and
+  corners, board edges, cylinder end rings) that the verifier treats as constraints with multipliers;
+* its **notes** for results, its **dictionary form** (``mount_parameters`` of result.json and the problem
+  file's mount keys), the phrase a summary uses, and how it is **drawn** (:meth:`Mount.drawing`: pure
+  polylines and points that :mod:`layout_opt.plots.optimize` draws);
+* its **geometry** as a check independent of any parameterisation: :meth:`Mount.residual` (distance of a
+  point from the mount [m]) and :meth:`Mount.normals` (the normal ``tangent`` axes are perpendicular to).
+
+The problem (:class:`layout_opt.problem.DesignProblem`) is passed in as plain data (duck typed: n, units,
+axes, model, objective, ... are read from it); nothing here imports the problem, a solver or a file
+format. :data:`MOUNTS` maps the problem-file name to the class; :func:`mount_of` builds the mount of a
+problem (the sphere with ``symmetry:`` is its variant :class:`SymmetricSphere`). A new mount is one class
+here, registered in :data:`MOUNTS`, with its :meth:`Mount.examples`; the contract tests in
+``tests/test_mount_registry.py`` then run on it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ..model import Layout, gdop_indices
+from .base import MountError, SubProblem
+from .constraints import ball_packing, cap_packing, disc_packing
+from .faces import FacePattern, face_patterns
+from .model9 import TYPE_NAMES, Model9SinglePattern, model9_single_patterns, types_of_counts
+from .mounts import (
+    FACE_NAMES,
+    CubeParameterisation,
+    CylinderParameterisation,
+    PlaneParameterisation,
+    cube_face_patterns,
+    faces_of_counts,
+)
+from .sites import MAX_SELECTIONS, SiteSet, count_selections
+from .units import UNIT_SIZES
+
+__all__ = ["Mount", "Sphere", "SymmetricSphere", "Cube", "Plane", "Cylinder", "Sites", "MountDrawing", "MOUNTS",
+           "MOUNT_NAMES", "MOUNT_KEYS", "mount_of", "mount_from_fields", "plane_resolution_note"]
+
+INDEX_TERMS = ("p_gdop", "w_gdop", "gdop")
+
+
+@dataclass(frozen=True)
+class MountDrawing:
+    """What a figure draws of a mount: grey polylines, optional marker points, and the half-extent.
+
+    Attributes
+    ----------
+    lines : tuple of ndarray
+        Polylines, each (k, 3) [m].
+    points : ndarray
+        (M, 3) [m] marker points (candidate sites), possibly empty.
+    extent : float
+        Half-extent of the mount [m] (the axes limits cover it).
+    """
+
+    lines: tuple[np.ndarray, ...]
+    points: np.ndarray
+    extent: float
+
+
+def _no_points() -> np.ndarray:
+    return np.zeros((0, 3))
+
+
+def _grid_lines(grid: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The polylines of a wireframe over a (I, J, 3) grid: every row and every column."""
+    return tuple(grid[i] for i in range(grid.shape[0])) + tuple(grid[:, j] for j in range(grid.shape[1]))
+
+
+class Mount:
+    """One kind of mount (abstract). Subclasses are frozen dataclasses holding the mount's parameters.
+
+    Class attributes
+    ----------------
+    name : str
+        The problem file's ``mount:`` value.
+    keys : tuple of str
+        Problem-file keys of this mount besides ``size`` (e.g. ``half_width``).
+    phrase : str
+        How a summary names the mount and its size a ("the sphere a").
+    exact_models : tuple of str
+        Decoding models whose exactness the mount's pieces guarantee (model 9: every squared-rate
+        coefficient zero; model 11: u.r = 0); the others are always exact.
+    enumerated : bool
+        True for a discrete mount solved by exact enumeration (no smooth pieces).
+    bound_meaning : str
+        What an active box bound of a piece's theta is on this mount (for the verifier's notes).
+    """
+
+    name: ClassVar[str] = ""
+    keys: ClassVar[tuple[str, ...]] = ()
+    phrase: ClassVar[str] = ""
+    exact_models: ClassVar[tuple[str, ...]] = ()
+    enumerated: ClassVar[bool] = False
+    bound_meaning: ClassVar[str] = ""
+    size: float
+
+    # -- construction ---------------------------------------------------------------------------
+    @classmethod
+    def from_fields(cls, size: float, *, half_width: float | None = None, height: float | None = None,
+                    sites: SiteSet | None = None, symmetry: str | None = None) -> Mount:
+        """The mount from the problem file's fields (fields of other mounts are ignored here; the problem
+        file rejects them)."""
+        return cls(size=size)  # type: ignore[call-arg]
+
+    @classmethod
+    def examples(cls) -> tuple[dict[str, Any], ...]:
+        """Small problems on this mount (DesignProblem keyword arguments without ``name``) covering its
+        variants: the contract tests run on each."""
+        raise NotImplementedError
+
+    # -- checks ---------------------------------------------------------------------------------
+    def check(self, problem) -> None:
+        """Raise :class:`~.base.MountError` (message and key) when ``problem`` cannot be posed here."""
+        self.check_fields(problem)
+        self.check_model(problem)
+        if problem.symmetry is not None:
+            self.check_symmetry(problem)
+        if problem.max_per_face is not None:
+            self.check_max_per_face(problem)
+        if problem.max_pieces < 1:
+            raise MountError(f"max_pieces must be >= 1, got {problem.max_pieces}", key="max_pieces")
+        for i, (d, beta) in enumerate(problem.keep_out):
+            if len(d) != 3 or not np.linalg.norm(d) > 0 or not 0 < beta < 180:
+                raise MountError(f"a keep-out cone needs a non-zero direction and 0 < angle_deg < 180, got "
+                                 f"{d!r}, {beta!r}", key=f"keep_out[{i}]")
+        d = problem.min_separation
+        if d is not None:
+            if not (d > 0 and math.isfinite(d)):
+                raise MountError(f"min_separation must be a positive length [m], got {d!r}", key="min_separation")
+            why = self.separation_infeasible(d, problem.n_units)
+            if why:
+                raise MountError(f"no layout of {problem.n_units} units can keep min_separation = {d:g} m: {why}",
+                                 key="min_separation")
+        self.check_capacity(problem)
+
+    def check_fields(self, problem) -> None:
+        """The mount's own parameters (its keys)."""
+
+    def check_model(self, problem) -> None:
+        m = problem.model
+        if m == "9" and "9" not in self.exact_models:
+            raise MountError(
+                f"model 9 needs u and r with disjoint coordinate supports; its exact enumeration is implemented "
+                f"on the sphere (and on candidate sites, which are filtered), not on mount: {self.name}", key="model")
+        if m == "11" and "11" not in self.exact_models:
+            raise MountError(
+                f"model 11 assumes u.r = 0 for every sensor, which only tangent axes on the sphere guarantee; "
+                f"not available on mount: {self.name}", key="model")
+
+    def check_symmetry(self, problem) -> None:
+        raise MountError(f"symmetry is implemented on the sphere only, not on mount: {self.name}", key="symmetry")
+
+    def check_max_per_face(self, problem) -> None:
+        raise MountError("max_per_face applies to mount: cube only", key="max_per_face")
+
+    def check_capacity(self, problem) -> None:
+        """Checks that need every other setting validated first (the site list's size, ...)."""
+
+    def separation_infeasible(self, d: float, n_units: int) -> str | None:
+        """Why ``n_units`` points at mutual distance >= d [m] cannot fit on the mount (None if no proof)."""
+        return self.packing(d, n_units, size=self.size, radius=self.radius)
+
+    @classmethod
+    def packing(cls, d: float, n_units: int, *, size: float, radius: float,
+                half_width: float | None = None) -> str | None:
+        """The mount's packing bound with explicit dimensions (default: balls inside the bounding ball)."""
+        return ball_packing(d, n_units, radius)
+
+    # -- pieces ---------------------------------------------------------------------------------
+    def pieces(self, problem) -> tuple[SubProblem, ...]:
+        """Every smooth piece of the problem on this mount, in the order a start visits them."""
+        raise NotImplementedError
+
+    def piece_of_layout(self, problem, layout: Layout) -> SubProblem:
+        """The piece ``layout`` lies on (ValueError saying why it fits none)."""
+        raise NotImplementedError
+
+    def box_bounds(self, piece: SubProblem) -> tuple[np.ndarray, np.ndarray]:
+        """(lb, ub) of the piece's theta, each (n_params,): the bounds a verifier treats as constraints
+        where they are active (at a normalised theta only the geometric ones can be)."""
+        return piece.param.bounds()
+
+    # -- facts ----------------------------------------------------------------------------------
+    @property
+    def radius(self) -> float:
+        """The bounding radius R [m]: the largest |r| a point of the mount can have."""
+        raise NotImplementedError
+
+    def notes(self, problem) -> list[str]:
+        """What a result on this mount states about its pieces and its bound."""
+        return []
+
+    def to_dict(self) -> dict:
+        """The mount's parameters as written into result.json (``mount_parameters``)."""
+        return {"size": self.size}
+
+    def drawing(self) -> MountDrawing:
+        raise NotImplementedError
+
+    # -- geometry (independent of the parameterisations) ----------------------------------------
+    def residual(self, positions: np.ndarray) -> np.ndarray:
+        """Distance [m] of each point (N, 3) [m] from the mount, shape (N,)."""
+        raise NotImplementedError
+
+    def normals(self, positions: np.ndarray) -> np.ndarray | None:
+        """Unit normals (N, 3) at points of the mount (``tangent`` axes are perpendicular to them)."""
+        return None
+
+
+# -- the sphere and its variants ------------------------------------------------------------------------
+_FACE_NAMES = ("+x", "-x", "+y", "-y", "+z", "-z")
+
+
+def _pattern_indices(pat: FacePattern) -> dict[str, float]:
+    """The 6-column indices of a face pattern (angle-independent, see geometry.faces)."""
+    lay = pat.layout(np.tile([1.0, 0.0], len(pat.points)))
+    j = np.concatenate([lay.axes, np.cross(lay.positions / lay.size, lay.axes)], axis=1)
+    ind = gdop_indices(j)
+    return {"p_gdop": ind.p_gdop, "w_gdop": ind.w_gdop, "gdop": ind.gdop}
+
+
+@dataclass(frozen=True)
+class Sphere(Mount):
+    """The sphere |r| = a (``size`` = a [m]).
+
+    Pieces: the chart-free sphere map; under model 9 the exact pieces - dual units: the face-point
+    patterns (one in-plane angle per unit, :mod:`.faces`), ordered by their exact 6-column floors; single
+    units: the type-count patterns (:mod:`.model9`), most balanced first, floored by the closed-form bound.
+    """
+
+    size: float
+    name: ClassVar[str] = "sphere"
+    phrase: ClassVar[str] = "the sphere a"
+    exact_models: ClassVar[tuple[str, ...]] = ("9", "11")
+
+    @classmethod
+    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None) -> Mount:
+        if symmetry is not None:
+            return SymmetricSphere(size=size, group=symmetry)
+        return cls(size=size)
+
+    @classmethod
+    def examples(cls):
+        a = {"size": 0.035, "mount": "sphere"}
+        return (
+            {**a, "n": 8, "units": "single", "axes": "free", "model": "6"},
+            {**a, "n": 8, "units": "single", "axes": "tangent", "model": "11"},
+            {**a, "n": 8, "units": "dual", "axes": "tangent", "model": "6"},
+            {**a, "n": 10, "units": "dual", "axes": "free", "model": "12"},
+            {**a, "n": 9, "units": "triaxial", "axes": "free", "model": "6"},
+            {**a, "n": 9, "units": "triaxial", "axes": "aligned", "model": "6"},
+            {**a, "n": 8, "units": "dual", "axes": "tangent", "model": "9"},
+            {**a, "n": 9, "units": "single", "axes": "tangent", "model": "9", "max_pieces": 3},
+        )
+
+    @property
+    def radius(self) -> float:
+        return float(self.size)
+
+    @classmethod
+    def packing(cls, d, n_units, *, size, radius, half_width=None):
+        return cap_packing(d, n_units, size)
+
+    def pieces(self, problem) -> tuple[SubProblem, ...]:
+        if problem.model == "9" and problem.units == "single":
+            floor = problem._bound_traces()
+            out = []
+            for counts in model9_single_patterns(problem.n):
+                par = Model9SinglePattern(types_of_counts(counts), problem.size)
+                label = "types " + " ".join(f"{TYPE_NAMES[t]}:{c}" for t, c in enumerate(counts) if c)
+                out.append(SubProblem(label, par, "9", floor))
+            return tuple(out)
+        if problem.model == "9":
+            return self._face_pattern_pieces(problem)
+        return (SubProblem("sphere", problem.sphere_param(), problem.compiled_model, -math.inf),)
+
+    def _face_pattern_pieces(self, problem) -> tuple[SubProblem, ...]:
+        """Model 9, dual units: the face-point patterns, by their exact angle-independent 6-column floors
+        (model 9's effective index is >= the 6-column one); patterns whose floor is infinite (unobservable)
+        or already violates an index constraint are dropped."""
+        pieces = []
+        index_only = all(k in INDEX_TERMS for k, _ in problem.objective)
+        for pts in face_patterns(problem.n // 2):
+            pat = FacePattern(points=pts, size=problem.size)
+            six = _pattern_indices(pat)
+            floor = sum(w * six[k] ** 2 for k, w in problem.objective) if index_only else -math.inf
+            if floor == math.inf:
+                continue  # the 6-column indices are infinite for every angle: not observable
+            if any(k in six and six[k] > mx for k, mx in problem.constraints):
+                continue  # even the 6-column index violates a constraint: infeasible piece
+            pieces.append(SubProblem("faces " + " ".join(_FACE_NAMES[c] for c in pts), pat, "9", floor))
+        return tuple(sorted(pieces, key=lambda s: s.floor))
+
+    def piece_of_layout(self, problem, layout: Layout) -> SubProblem:
+        if problem.model == "9" and problem.units == "single":
+            pat = Model9SinglePattern.of_layout(layout)
+            return SubProblem("types " + " ".join(TYPE_NAMES[t] for t in pat.types),
+                              Model9SinglePattern(types=pat.types, size=problem.size), "9", -math.inf)
+        if problem.model == "9":
+            pat = FacePattern.of_layout(layout)
+            return SubProblem("faces " + " ".join(_FACE_NAMES[c] for c in pat.points),
+                              FacePattern(points=pat.points, size=problem.size), "9", -math.inf)
+        return SubProblem("sphere", problem.sphere_param(), problem.compiled_model, -math.inf)
+
+    def notes(self, problem) -> list[str]:
+        out = []
+        if problem.model == "9" and problem.units == "single":
+            done, total = problem.pattern_counts()
+            out.append(
+                "model 9 is exact only with every squared-rate coefficient zero: each single sensor is a face "
+                "type (r = +-a e_k, u in the orthogonal coordinate plane) or a ring type (r on the great circle "
+                "orthogonal to e_k, u = e_k); the type-count patterns up to the octahedral group were searched "
+                f"most balanced first: {done} of {total}"
+                + (" (all: exact)" if done == total else " (not all: a value above the bound is the best found, "
+                   "not a proof)")
+            )
+        if problem.model == "9" and problem.units == "dual":
+            out.append(
+                "model 9 is exact only with every squared-rate coefficient zero; for dual units this puts "
+                "each unit at a face point +-a e_k with both axes in the orthogonal coordinate plane; all "
+                "face-point multisets up to the octahedral group were searched by branch and bound "
+                "(exact angle-independent 6-column floors)"
+            )
+        return out
+
+    def drawing(self) -> MountDrawing:
+        u, v = np.mgrid[0: 2 * np.pi: 40j, 0: np.pi: 20j]
+        grid = self.size * np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)], axis=-1)
+        return MountDrawing(lines=_grid_lines(grid), points=_no_points(), extent=self.size)
+
+    def residual(self, positions):
+        return np.abs(np.linalg.norm(np.asarray(positions, dtype=float), axis=1) - self.size)
+
+    def normals(self, positions):
+        p = np.asarray(positions, dtype=float)
+        return p / np.linalg.norm(p, axis=1, keepdims=True)
+
+
+@dataclass(frozen=True)
+class SymmetricSphere(Sphere):
+    """The sphere with ``symmetry: group``: layouts that are unions of orbits of seed units.
+
+    Pieces: every orbit combination holding N sensors (:mod:`.orbits`), most free parameters first;
+    under model 9 only the orbit types whose members keep it exact.
+    """
+
+    group: str = "C1"
+
+    @classmethod
+    def examples(cls):
+        a = {"size": 0.035, "mount": "sphere"}
+        return (
+            {**a, "n": 12, "units": "dual", "axes": "tangent", "model": "9", "symmetry": "Oh"},
+            {**a, "n": 12, "units": "single", "axes": "tangent", "model": "6", "symmetry": "T", "max_pieces": 3},
+            {**a, "n": 12, "units": "triaxial", "axes": "free", "model": "6", "symmetry": "T", "max_pieces": 3},
+        )
+
+    def _types(self, problem):
+        from .orbits import orbit_types
+
+        return orbit_types(self.group, problem.units, problem.axes)
+
+    def allowed_types(self, problem) -> set[int]:
+        """Orbit types usable for this problem (model 9: those whose members keep it exact)."""
+        from ..model import evaluate_model
+        from .orbits import SymmetricParameterisation
+
+        types = self._types(problem)
+        if problem.model != "9":
+            return set(range(len(types)))
+        # a type is kept when its members are model-9 exact at random parameters: the squared-rate
+        # coefficients are algebraic in the parameters, so vanishing at random points means vanishing
+        # on the whole (irreducible) family with probability 1
+        rng = np.random.default_rng(12345)
+        keep = set()
+        for i, t in enumerate(types):
+            par = SymmetricParameterisation(problem.unit_size * t.size, problem.size, problem.units, problem.axes,
+                                            self.group, (i,))
+            if all(evaluate_model(par.layout(par.random(rng)), "9").valid for _ in range(3)):
+                keep.add(i)
+        return keep
+
+    def pieces(self, problem) -> tuple[SubProblem, ...]:
+        """Every orbit combination holding n sensors (model 9: only orbit types that keep it exact)."""
+        from .orbits import SymmetricParameterisation, orbit_combinations
+
+        types = self._types(problem)
+        allowed = self.allowed_types(problem)
+        floor = problem._bound_traces()
+        out = []
+        for combo in orbit_combinations(self.group, problem.units, problem.axes, problem.n):
+            if not set(combo) <= allowed:
+                continue
+            par = SymmetricParameterisation(problem.n, problem.size, problem.units, problem.axes, self.group, combo)
+            label = f"{self.group} orbits " + " + ".join(f"{types[i].size}[type {i}]" for i in combo)
+            out.append(SubProblem(label, par, problem.compiled_model, floor))
+        return tuple(out)
+
+    def check_symmetry(self, problem) -> None:
+        from .symmetry import point_group
+
+        try:
+            point_group(self.group)
+        except ValueError as exc:
+            raise MountError(str(exc), key="symmetry") from None
+        if problem.model == "9" and problem.units == "triaxial":
+            return  # the model check rejects it with its own reason
+        if not self.pieces(problem):
+            sizes = {self._types(problem)[i].size for i in self.allowed_types(problem)}
+            n_max = max(48, 2 * problem.n)
+            k = problem.unit_size
+            reach = {0}
+            for _ in range(n_max):
+                reach |= {r + z for r in reach for z in sizes if r + z <= n_max // k}
+            counts = sorted(k * r for r in reach if r > 0)
+            listed = ", ".join(map(str, counts)) if counts else "none"
+            exact = " that model 9 keeps exact" if problem.model == "9" else ""
+            raise MountError(
+                f"n = {problem.n} is not a sum of orbit sizes x unit size for {problem.units} units with "
+                f"{problem.axes} axes under {self.group}{exact}; possible n up to {n_max}: {listed}", key="n")
+
+    def piece_of_layout(self, problem, layout: Layout) -> SubProblem:
+        """The first searched orbit combination the layout is (sensors ordered orbit by orbit)."""
+        for piece in problem.subproblems():
+            try:
+                piece.param.from_layout(layout)
+            except ValueError:
+                continue
+            return piece
+        raise ValueError(f"the layout is not a union of orbits of any searched {self.group} orbit combination "
+                         "(sensors ordered orbit by orbit, image by image, as the optimiser writes them)")
+
+    def notes(self, problem) -> list[str]:
+        done, total = problem.pattern_counts()
+        return [f"symmetry {self.group}: the layout is a union of orbits of seed units; each orbit type's seed "
+                "is restricted to the fixed set of its stabiliser; orbit combinations holding n sensors searched "
+                f"(most free parameters first): {done} of {total}"]
+
+
+# -- the cube -----------------------------------------------------------------------------------------
+def _cube_label(faces: tuple[int, ...]) -> str:
+    if list(faces) == sorted(faces):
+        counts = [faces.count(f) for f in range(6)]
+        return "cube faces " + " ".join(f"{FACE_NAMES[f]}:{c}" for f, c in enumerate(counts) if c)
+    return "cube faces " + " ".join(FACE_NAMES[f] for f in faces)
+
+
+@dataclass(frozen=True)
+class Cube(Mount):
+    """The faces of the cube |x|_inf = a (``size`` = half-side a [m]); edges and corners included.
+
+    Pieces: one per face-count pattern up to the cube's 48 symmetries, most balanced first (at most
+    ``max_per_face`` units per face); in-face coordinates p in [-1, 1]^2 are box bounds (edges, corners).
+    """
+
+    size: float
+    name: ClassVar[str] = "cube"
+    phrase: ClassVar[str] = "the cube of half-side a"
+    bound_meaning: ClassVar[str] = "in-face coordinates at +-1: units on the cube's edges and corners"
+
+    @classmethod
+    def examples(cls):
+        a = {"size": 0.02, "mount": "cube"}
+        return (
+            {**a, "n": 6, "units": "single", "axes": "free", "model": "6", "max_pieces": 3},
+            {**a, "n": 8, "units": "dual", "axes": "tangent", "model": "6", "max_pieces": 2},
+            {**a, "n": 9, "units": "triaxial", "axes": "aligned", "model": "12", "max_pieces": 2},
+            {**a, "n": 6, "units": "single", "axes": "tangent", "model": "6", "max_per_face": 1},
+        )
+
+    @property
+    def radius(self) -> float:
+        return math.sqrt(3.0) * self.size
+
+    def check_max_per_face(self, problem) -> None:
+        m = problem.max_per_face
+        if m < 1 or 6 * m < problem.n_units:
+            raise MountError(f"max_per_face = {m} leaves room for at most {6 * max(m, 0)} units on the six faces, "
+                             f"the problem has {problem.n_units}", key="max_per_face")
+
+    def pieces(self, problem) -> tuple[SubProblem, ...]:
+        floor = problem._bound_traces()
+        out = []
+        for counts in cube_face_patterns(problem.n_units, max_per_face=problem.max_per_face):
+            faces = faces_of_counts(counts)
+            par = CubeParameterisation(problem.n, problem.size, problem.units, problem.axes, faces)
+            out.append(SubProblem(_cube_label(faces), par, problem.compiled_model, floor))
+        return tuple(out)
+
+    def piece_of_layout(self, problem, layout: Layout) -> SubProblem:
+        """The face of each unit is its largest coordinate (any face of an edge or corner point reaches it)."""
+        faces = []
+        for x in layout.positions[:: problem.unit_size] / problem.size:
+            k = int(np.argmax(np.abs(x)))
+            faces.append(2 * k + (0 if x[k] > 0 else 1))
+        par = CubeParameterisation(problem.n, problem.size, problem.units, problem.axes, tuple(faces))
+        return SubProblem(_cube_label(par.faces), par, problem.compiled_model, -math.inf)
+
+    def notes(self, problem) -> list[str]:
+        done, total = problem.pattern_counts()
+        return ["cube: each unit's face is a discrete choice; face-count patterns up to the cube's 48 symmetries "
+                f"were enumerated and searched most balanced first: {done} of {total}"
+                + (" (all)" if done == total else "") + "; in-face positions in [-1, 1]^2 (edges and corners "
+                "included), bound with the corner radius sqrt(3) a"]
+
+    def drawing(self) -> MountDrawing:
+        lines = []
+        for s1 in (-1, 1):
+            for s2 in (-1, 1):
+                for k in range(3):
+                    pts = np.zeros((2, 3))
+                    i, j = [x for x in range(3) if x != k]
+                    pts[:, k], pts[:, i], pts[:, j] = (-1, 1), s1, s2
+                    lines.append(self.size * pts)
+        return MountDrawing(lines=tuple(lines), points=_no_points(), extent=self.size)
+
+    def residual(self, positions):
+        return np.abs(np.max(np.abs(np.asarray(positions, dtype=float)), axis=1) - self.size)
+
+    def normals(self, positions):
+        p = np.asarray(positions, dtype=float)
+        k = np.argmax(np.abs(p), axis=1)
+        out = np.zeros_like(p)
+        out[np.arange(len(p)), k] = np.sign(p[np.arange(len(p)), k])
+        return out
+
+
+# -- the board ----------------------------------------------------------------------------------------
+def plane_resolution_note(units: str, axes: str) -> str:
+    """Which unknowns a planar array (z = 0) resolves under each model, from ranks of a generic layout."""
+    from ..model import MODELS, evaluate_model
+
+    n = 12 * UNIT_SIZES[units]
+    par = PlaneParameterisation(n, 1.0, 0.7, units, axes)
+    lay = par.layout(par.random(np.random.default_rng(7)))
+    parts = []
+    for m in ("6", "9", "12"):
+        rep = evaluate_model(lay, m)
+        names = MODELS[m].unknowns
+        bad = [u for u, ok in zip(names, rep.identifiable, strict=True) if not ok]
+        parts.append(f"model {m}: rank {rep.rank} of {len(names)}"
+                     + (f", not identifiable: {', '.join(bad)}" if bad else ", all identifiable"))
+    return (f"generic {units} units with {axes} axes (z = 0 for every r): " + "; ".join(parts)
+            + " (with r_z = 0 the w_y w_z column u_z r_y equals the alpha_x column (r x u)_x = r_y u_z, and "
+            "the w_x w_z column u_z r_x equals minus the alpha_y column; in-plane axes, u_z = 0, leave f_z and "
+            "alpha_x, alpha_y unobserved)")
+
+
+@dataclass(frozen=True)
+class Plane(Mount):
+    """The board |x| <= a, |y| <= b, z = 0 (``size`` = a [m], ``half_width`` = b [m]).
+
+    One piece; the board coordinates p in [-1, 1]^2 are box bounds (the board's edges and corners).
+    """
+
+    size: float
+    half_width: float | None = None
+    name: ClassVar[str] = "plane"
+    keys: ClassVar[tuple[str, ...]] = ("half_width",)
+    phrase: ClassVar[str] = "the board of half-length a"
+    bound_meaning: ClassVar[str] = "board coordinates at +-1: units on the board's edges |x| = a, |y| = b"
+
+    @classmethod
+    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None) -> Mount:
+        return cls(size=size, half_width=half_width)
+
+    @classmethod
+    def examples(cls):
+        a = {"size": 0.04, "half_width": 0.025, "mount": "plane"}
+        return (
+            {**a, "n": 6, "units": "single", "axes": "free", "model": "6"},
+            {**a, "n": 8, "units": "dual", "axes": "tangent", "model": "6"},
+            {**a, "n": 12, "units": "triaxial", "axes": "aligned", "model": "6"},
+        )
+
+    def check_fields(self, problem) -> None:
+        if not (self.half_width and self.half_width > 0):
+            raise MountError("a plane board needs half_width: b [m] > 0 (|y| <= b)", key="half_width")
+
+    @property
+    def radius(self) -> float:
+        return math.hypot(self.size, self.half_width)
+
+    @classmethod
+    def packing(cls, d, n_units, *, size, radius, half_width=None):
+        if half_width is None:
+            return ball_packing(d, n_units, radius)
+        return disc_packing(d, n_units, size, half_width)
+
+    def separation_infeasible(self, d, n_units):
+        return self.packing(d, n_units, size=self.size, radius=self.radius, half_width=self.half_width)
+
+    def pieces(self, problem) -> tuple[SubProblem, ...]:
+        par = PlaneParameterisation(problem.n, self.size, self.half_width, problem.units, problem.axes)
+        return (SubProblem("plane", par, problem.compiled_model, -math.inf),)
+
+    def piece_of_layout(self, problem, layout: Layout) -> SubProblem:
+        return problem.subproblems()[0]
+
+    def notes(self, problem) -> list[str]:
+        return ["plane board: " + plane_resolution_note(problem.units, problem.axes)]
+
+    def to_dict(self) -> dict:
+        return {"size": self.size, "half_width": self.half_width}
+
+    def drawing(self) -> MountDrawing:
+        a, b = self.size, self.half_width
+        rect = np.array([[-a, -b, 0], [a, -b, 0], [a, b, 0], [-a, b, 0], [-a, -b, 0]], dtype=float)
+        return MountDrawing(lines=(rect,), points=_no_points(), extent=max(a, b))
+
+    def residual(self, positions):
+        p = np.asarray(positions, dtype=float)
+        out = np.maximum(np.abs(p[:, 0]) - self.size, 0.0)
+        return np.abs(p[:, 2]) + out + np.maximum(np.abs(p[:, 1]) - self.half_width, 0.0)
+
+    def normals(self, positions):
+        return np.tile([0.0, 0.0, 1.0], (len(positions), 1))
+
+
+# -- the cylinder -------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Cylinder(Mount):
+    """The lateral surface x^2 + y^2 = R^2, |z| <= h / 2 (``size`` = R [m], ``height`` = h [m]).
+
+    One piece; the axial coordinate t = 2 z / h in [-1, 1] is a box bound (the end rings).
+    """
+
+    size: float
+    height: float | None = None
+    name: ClassVar[str] = "cylinder"
+    keys: ClassVar[tuple[str, ...]] = ("height",)
+    phrase: ClassVar[str] = "the cylinder of radius a"
+    bound_meaning: ClassVar[str] = "axial coordinate at +-1: units on the cylinder's end rings z = +-h/2"
+
+    @classmethod
+    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None) -> Mount:
+        return cls(size=size, height=height)
+
+    @classmethod
+    def examples(cls):
+        a = {"size": 0.03, "height": 0.06, "mount": "cylinder"}
+        return (
+            {**a, "n": 6, "units": "single", "axes": "tangent", "model": "6"},
+            {**a, "n": 8, "units": "dual", "axes": "free", "model": "12"},
+            {**a, "n": 9, "units": "triaxial", "axes": "free", "model": "6"},
+        )
+
+    def check_fields(self, problem) -> None:
+        if not (self.height and self.height > 0):
+            raise MountError("a cylinder needs height: h [m] > 0", key="height")
+
+    @property
+    def radius(self) -> float:
+        return math.hypot(self.size, 0.5 * self.height)
+
+    def pieces(self, problem) -> tuple[SubProblem, ...]:
+        par = CylinderParameterisation(problem.n, self.size, self.height, problem.units, problem.axes)
+        return (SubProblem("cylinder", par, problem.compiled_model, -math.inf),)
+
+    def piece_of_layout(self, problem, layout: Layout) -> SubProblem:
+        return problem.subproblems()[0]
+
+    def notes(self, problem) -> list[str]:
+        return ["cylinder: units on the lateral surface (end caps not used); bound with the corner radius "
+                "sqrt(R^2 + h^2/4)"]
+
+    def to_dict(self) -> dict:
+        return {"size": self.size, "height": self.height}
+
+    def drawing(self) -> MountDrawing:
+        u, z = np.mgrid[0: 2 * np.pi: 40j, -0.5: 0.5: 5j]
+        grid = np.stack([self.size * np.cos(u), self.size * np.sin(u), self.height * z], axis=-1)
+        return MountDrawing(lines=_grid_lines(grid), points=_no_points(), extent=max(self.size, self.height / 2))
+
+    def residual(self, positions):
+        p = np.asarray(positions, dtype=float)
+        return np.abs(np.hypot(p[:, 0], p[:, 1]) - self.size) + np.maximum(np.abs(p[:, 2]) - self.height / 2, 0.0)
+
+    def normals(self, positions):
+        p = np.asarray(positions, dtype=float)
+        n = np.column_stack([p[:, 0], p[:, 1], np.zeros(len(p))])
+        return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+
+# -- candidate sites ----------------------------------------------------------------------------------
+def _example_sites() -> SiteSet:
+    pts = [(sx * 0.03, sy * 0.02, sz * 0.015) for sx in (1, -1) for sy in (1, -1) for sz in (1, -1)]
+    e = [tuple(map(float, v)) for v in np.eye(3)]
+    return SiteSet(tuple(pts), tuple(tuple((v,) for v in e) for _ in pts))
+
+
+def _is_permutation(m: np.ndarray, tol: float = 1e-6) -> bool:
+    return bool(np.all((m < tol) | (m > 1 - tol)) and np.allclose(m @ m.T, np.eye(len(m)), atol=tol))
+
+
+@dataclass(frozen=True)
+class Sites(Mount):
+    """M candidate sites, each with its allowed axis sets (``sites``: :class:`~.sites.SiteSet`).
+
+    Discrete: no smooth pieces; every selection of distinct sites with one allowed axis set each is
+    evaluated (:func:`~.sites.enumerate_sites`), so the best is the global optimum over the site list.
+    """
+
+    size: float
+    sites: SiteSet | None = None
+    name: ClassVar[str] = "sites"
+    keys: ClassVar[tuple[str, ...]] = ("sites",)
+    phrase: ClassVar[str] = "candidate sites, a"
+    exact_models: ClassVar[tuple[str, ...]] = ("9", "11")
+    enumerated: ClassVar[bool] = True
+
+    @classmethod
+    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None) -> Mount:
+        return cls(size=size, sites=sites)
+
+    @classmethod
+    def examples(cls):
+        return ({"size": 0.03, "mount": "sites", "n": 6, "units": "single", "axes": "free", "model": "6",
+                 "sites": _example_sites()},)
+
+    def check_fields(self, problem) -> None:
+        if self.sites is None:
+            raise MountError("mount: sites needs a sites: list of candidate points", key="sites")
+
+    def check_capacity(self, problem) -> None:
+        m = problem.n_units
+        if m > self.sites.m:
+            raise MountError(f"the site list has {self.sites.m} sites, it cannot hold {m} {problem.units} units "
+                             f"(n = {problem.n})", key="sites")
+        total = count_selections(self.sites, m)
+        if total > MAX_SELECTIONS:
+            raise MountError(f"{total} selections of {m} of the {self.sites.m} sites are too many for exact "
+                             f"enumeration (limit {MAX_SELECTIONS})", key="sites")
+        if any(len(a) != problem.unit_size for sets in self.sites.axes for a in sets):
+            raise MountError(f"every allowed axis set of a site must hold {problem.unit_size} axes "
+                             f"({problem.units} units)", key="sites")
+        if problem.objective_terms - set(INDEX_TERMS) or problem.constraints or problem.isolable:
+            raise MountError("mount: sites supports p_gdop, w_gdop and gdop objectives without index "
+                             "constraints in this version", key="objective")
+
+    def separation_infeasible(self, d, n_units):
+        return None  # pairs of sites closer than d are never selected together (exact)
+
+    @property
+    def radius(self) -> float:
+        if self.sites is None:
+            raise ValueError("mount: sites has no sites")
+        return float(max(np.linalg.norm(p) for p in self.sites.points))
+
+    def pieces(self, problem) -> tuple[SubProblem, ...]:
+        return ()
+
+    def piece_of_layout(self, problem, layout: Layout) -> SubProblem:
+        raise ValueError("candidate sites have no smooth parameterisation: a layout on them is checked against "
+                         "the exact enumeration (layout-opt verify), not by stationarity")
+
+    def selection_of_layout(self, problem, layout: Layout, *, tol: float = 1e-9) -> tuple[int, ...]:
+        """The candidate index (:meth:`~.sites.SiteSet.candidates`) of each unit of ``layout``: distinct
+        sites, each unit's axes one of its site's allowed sets up to sign and order; ValueError otherwise."""
+        site, pos, ax = self.sites.candidates()
+        k = problem.unit_size
+        if layout.n != problem.n:
+            raise ValueError(f"the layout has {layout.n} accelerometers, the problem {problem.n}")
+        scale = max(self.radius, self.size)
+        out, used = [], set()
+        for unit in range(problem.n_units):
+            p = layout.positions[k * unit]
+            u = layout.axes[k * unit: k * unit + k]
+            if np.max(np.abs(layout.positions[k * unit: k * unit + k] - p)) > tol * scale:
+                raise ValueError(f"the sensors of unit {unit + 1} do not share a point")
+            at = [c for c in range(len(site)) if np.max(np.abs(pos[c] - p)) <= tol * scale]
+            if not at:
+                raise ValueError(f"unit {unit + 1} at {p} is not at a candidate site")
+            s = int(site[at[0]])
+            if s in used:
+                raise ValueError(f"two units at site {s}")
+            # the unit's axes are the set's up to sign and order: |cosines| form a permutation matrix
+            match = [c for c in at if _is_permutation(np.abs(u @ ax[c].T))]
+            if not match:
+                raise ValueError(f"unit {unit + 1}'s axes at site {s} are not one of its allowed axis sets")
+            used.add(s)
+            out.append(match[0])
+        return tuple(out)
+
+    def notes(self, problem) -> list[str]:
+        return ["sites: every selection of distinct sites with one allowed axis set each was evaluated "
+                "(exact enumeration): the best is the global optimum over the site list"]
+
+    def to_dict(self) -> dict:
+        return {"size": self.size,
+                "sites": [{"point": list(p), "axes": [list(map(list, a)) for a in sets]}
+                          for p, sets in zip(self.sites.points, self.sites.axes, strict=True)]}
+
+    def drawing(self) -> MountDrawing:
+        pts = np.array(self.sites.points if self.sites is not None else (), dtype=float).reshape(-1, 3)
+        return MountDrawing(lines=(), points=pts, extent=float(np.max(np.abs(pts))) if pts.size else self.size)
+
+    def residual(self, positions):
+        p = np.asarray(positions, dtype=float)
+        s = np.array(self.sites.points, dtype=float)
+        return np.min(np.linalg.norm(p[:, None, :] - s[None], axis=2), axis=1)
+
+
+# -- the registry -----------------------------------------------------------------------------------
+MOUNTS: dict[str, type[Mount]] = {cls.name: cls for cls in (Sphere, Cube, Plane, Cylinder, Sites)}
+MOUNT_NAMES: tuple[str, ...] = tuple(MOUNTS)
+MOUNT_KEYS: tuple[str, ...] = tuple(dict.fromkeys(k for cls in MOUNTS.values() for k in cls.keys))
+# every mount class, variants included (the contract tests run over these)
+MOUNT_CLASSES: tuple[type[Mount], ...] = (Sphere, SymmetricSphere, Cube, Plane, Cylinder, Sites)
+
+
+def mount_from_fields(mount: str, size: float, *, half_width: float | None = None, height: float | None = None,
+                      sites: SiteSet | None = None, symmetry: str | None = None) -> Mount:
+    """The mount named ``mount`` with these parameters; ValueError for an unknown name."""
+    if mount not in MOUNTS:
+        raise ValueError(f"unknown mount {mount!r}; expected one of {', '.join(MOUNT_NAMES)}")
+    return MOUNTS[mount].from_fields(size, half_width=half_width, height=height, sites=sites, symmetry=symmetry)
+
+
+def mount_of(problem) -> Mount:
+    """The mount of a problem (its ``mount``, ``size``, mount keys and ``symmetry``)."""
+    return mount_from_fields(problem.mount, problem.size, half_width=problem.half_width, height=problem.height,
+                             sites=problem.sites, symmetry=problem.symmetry)
