@@ -71,7 +71,7 @@ __all__ = ["CLASSIFICATIONS", "Check", "Tolerances", "Verification", "verify", "
            "relaxation_certificate", "StartsStudy", "relaxation_starts_study", "relaxation_cases"]
 
 CLASSIFICATIONS = ("strict_local_minimum", "degenerate_minimum", "saddle", "not_stationary", "infeasible",
-                   "not_on_mount")
+                   "not_on_mount", "enumerated_optimum", "not_optimal_selection")
 
 _FACE_NAMES = ("+x", "-x", "+y", "-y", "+z", "-z")
 
@@ -137,9 +137,14 @@ class Verification:
         |B^T (grad f + Jc_A^T lambda)|, the Riemannian gradient of the Lagrangian.
     gauge_gradient_norm : float
         |grad f| along the gauge directions (0 up to round-off by construction: a sanity check).
+    multipliers, active : tuple
+        Multipliers of the compiled constraint rows c(theta) <= 0 (zero where inactive) and the active rows.
+    active_bounds, bound_multipliers : tuple
+        The active box bounds of the piece's theta as (parameter index, "lower" | "upper") and their
+        multipliers (>= 0 at a KKT point; the mount's edges, corners, end rings).
     hessian_eigenvalues : tuple of float
         Eigenvalues of the reduced Hessian of the Lagrangian, ascending (length ``tangent_dim`` minus
-        active constraints).
+        active constraints and bounds).
     zero_modes : int
     zero_mode_explanation : dict
         Counts ``rotations``, ``point_rotations``, ``unit_axes``, ``information``, ``unexplained``
@@ -162,6 +167,8 @@ class Verification:
     gauge_gradient_norm: float = math.nan
     multipliers: tuple[float, ...] = ()
     active: tuple[int, ...] = ()
+    active_bounds: tuple[tuple[int, str], ...] = ()
+    bound_multipliers: tuple[float, ...] = ()
     checks: tuple[Check, ...] = ()
     stationary: bool = False
     feasible: bool = False
@@ -227,6 +234,20 @@ def kkt_conditions(grad: np.ndarray, cons: np.ndarray, jac: np.ndarray, scales: 
               "-min lambda_i over active constraints (multipliers of c <= 0 must be >= 0)"),
     )
     return KKT(active=active, multipliers=lam, active_jacobian=a_red, checks=checks)
+
+
+def _near_bounds(theta: np.ndarray, lb: np.ndarray, ub: np.ndarray, tol: float):
+    """Box bounds within ``tol`` of theta as rows c <= 0: (index, side) list, values c (k,), gradients (k, n)."""
+    rows, vals, grads = [], [], []
+    for i in np.flatnonzero(theta <= lb + tol):
+        rows.append((int(i), "lower"))
+        vals.append(lb[i] - theta[i])
+        grads.append(-np.eye(theta.size)[i])
+    for i in np.flatnonzero(theta >= ub - tol):
+        rows.append((int(i), "upper"))
+        vals.append(theta[i] - ub[i])
+        grads.append(np.eye(theta.size)[i])
+    return rows, np.array(vals, dtype=float), np.array(grads, dtype=float).reshape(len(rows), theta.size)
 
 
 def piece_for_layout(problem: DesignProblem, layout: Layout) -> SubProblem:
@@ -373,6 +394,8 @@ def verify(problem: DesignProblem, layout: Layout, *, tol: Tolerances | None = N
     """
     tol = tol or Tolerances()
     status = layout.meta.get("status") if layout.meta else None
+    if problem.mounting.enumerated:  # candidate sites: a discrete choice, checked against the enumeration
+        return _verify_enumerated(problem, layout, status)
     try:
         piece = piece_for_layout(problem, layout)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -404,15 +427,31 @@ def verify(problem: DesignProblem, layout: Layout, *, tol: Tolerances | None = N
     # scale of each constraint row: max^2 for epsilon constraints, 1 for the isolability rows (cos^2, P_ii)
     maxes = np.ones(compiled.n_cons)
     maxes[: len(problem.constraints)] = [m**2 for _, m in problem.constraints]
-    kkt = kkt_conditions(basis.T @ grad, cons, jc @ basis, maxes, fval, tol)
-    active, lam, a_red, checks = kkt.active, kkt.multipliers, kkt.active_jacobian, kkt.checks
+    # the piece's box bounds (the mount's: cube edges and corners, board edges, cylinder end rings) within
+    # the activity tolerance are constraints too: lb_i - theta_i <= 0 (gradient -e_i) and theta_i - ub_i <= 0
+    # (gradient +e_i), with multipliers >= 0 like every row c <= 0
+    lb, ub = problem.mounting.box_bounds(piece)
+    box, box_c, box_j = _near_bounds(theta, lb, ub, tol.active)
+    m_rows = compiled.n_cons
+    kkt = kkt_conditions(basis.T @ grad, np.concatenate([cons, box_c]), np.vstack([jc, box_j]) @ basis,
+                         np.concatenate([maxes, np.ones(len(box))]), fval, tol)
+    checks, a_red = kkt.checks, kkt.active_jacobian
+    active = tuple(i for i in kkt.active if i < m_rows)
+    lam = kkt.multipliers[:m_rows]
+    active_bounds = tuple(box[i - m_rows] for i in kkt.active if i >= m_rows)
+    bound_lam = tuple(float(kkt.multipliers[i]) for i in kkt.active if i >= m_rows)
+    if active_bounds:
+        notes.append(f"{len(active_bounds)} box bounds of the piece are active ({problem.mounting.bound_meaning}): "
+                     "their multipliers enter the KKT conditions (and must be >= 0), and the Hessian is restricted "
+                     "to the tangent space of the active set, which keeps those coordinates fixed")
     gnorm = checks[0].value
     feasible = checks[1].passed
     stationary = checks[0].passed and checks[3].passed and checks[2].passed
 
     # -- second order ----------------------------------------------------------------------------
+    # bound rows are linear in theta: they add nothing to the Hessian of the Lagrangian, only to Z
     hl = np.asarray(fn["hess_l"](theta, lam), dtype=float)
-    z = _null(a_red.T, d) if active else np.eye(d)
+    z = _null(a_red.T, d) if kkt.active else np.eye(d)
     h_red = z.T @ basis.T @ hl @ basis @ z
     h_red = (h_red + h_red.T) / 2
     eig, vec = np.linalg.eigh(h_red) if h_red.size else (np.zeros(0), np.zeros((0, 0)))
@@ -424,8 +463,7 @@ def verify(problem: DesignProblem, layout: Layout, *, tol: Tolerances | None = N
 
     pos, ax = piece.param.arrays(theta)
     x = pos / problem.size
-    unit = {"single": 1, "dual": 2, "triaxial": 3}[problem.units]
-    rot_c, unit_c = _generators(x, ax, unit)
+    rot_c, unit_c = _generators(x, ax, problem.unit_size)
     rot_in = _within(rot_c, emb_basis, z, k_basis, tol.tangent)
     rot_resid = None
     tangent_rot = []
@@ -492,10 +530,69 @@ def verify(problem: DesignProblem, layout: Layout, *, tol: Tolerances | None = N
         problem=problem.name, layout=layout.name, layout_status=status, fits=True, reason="", piece=piece.label,
         n_params=n_params, gauge_dim=int(gauge.shape[1]), tangent_dim=d, objective=value, traces_objective=fval,
         indices=ind, gradient_norm=gnorm, gauge_gradient_norm=gauge_grad,
-        multipliers=tuple(float(v) for v in lam), active=active, checks=checks, stationary=stationary,
+        multipliers=tuple(float(v) for v in lam), active=active, active_bounds=active_bounds,
+        bound_multipliers=bound_lam, checks=checks, stationary=stationary,
         feasible=feasible, hessian_eigenvalues=tuple(float(v) for v in eig), zero_tol=ztol, zero_modes=n_zero,
         zero_mode_explanation=expl, rotation_residual=rot_resid, probes=tuple(probes), classification=cls,
         bound=bound, gap=gap, certified_global=certified, notes=tuple(notes),
+    )
+
+
+def _verify_enumerated(problem: DesignProblem, layout: Layout, status: str | None) -> Verification:
+    """A layout on candidate sites: which selection it is, its value, and the exact optimum over the site list.
+
+    There is no tangent space: the check is the enumeration itself (every selection of distinct sites with
+    one allowed axis set each, :func:`layout_opt.geometry.sites.enumerate_sites`). ``enumerated_optimum``
+    when the layout's value equals the optimum (``stationary`` then says the same), ``not_optimal_selection``
+    otherwise, ``infeasible`` when it breaks min_separation or a keep-out cone; certified global against the
+    closed-form bound by the same rule as :func:`layout_opt.optimize.optimize`.
+    """
+    from .geometry.constraints import constraint_report
+    from .geometry.sites import enumerate_sites
+
+    mount = problem.mounting
+    try:
+        sel = mount.selection_of_layout(problem, layout)
+    except ValueError as exc:
+        return Verification(problem=problem.name, layout=layout.name, layout_status=status, fits=False,
+                            reason=f"not on the mount: {exc}", piece="none")
+    site, _, _ = problem.sites.candidates()
+    label = "sites " + " ".join(str(int(site[c])) for c in sel)
+    lay = layout.replace(size=problem.size)
+    rep = evaluate_model(lay, problem.model)
+    ind = {"p_gdop": rep.indices.p_gdop, "w_gdop": rep.indices.w_gdop, "gdop": rep.indices.gdop}
+    value = problem.value_of(ind)
+    best = enumerate_sites(problem.sites, problem.n, problem.units, problem.size, problem.model, problem.objective,
+                           min_separation=problem.min_separation, keep_out=problem.keep_out, name=problem.name)
+    rb = evaluate_model(best.layout, problem.model).indices
+    best_value = problem.value_of({"p_gdop": rb.p_gdop, "w_gdop": rb.w_gdop, "gdop": rb.gdop})
+    cons = problem.mount_constraints
+    report = constraint_report(cons, lay.positions) if cons.active else {}
+    viol = max([report.get("min_separation", {}).get("violation", 0.0)]
+               + [c["violation_deg"] for c in report.get("keep_out", [])])
+    exact = problem.model not in ("9", "11") or rep.valid
+    feasible = viol <= 1e-12 and exact
+    excess = value - best_value
+    etol = 1e-9 * max(1.0, abs(best_value))
+    optimal = bool(feasible and math.isfinite(value) and excess <= etol)
+    checks = (
+        Check("enumeration", float(excess), etol, optimal,
+              f"objective minus the exact optimum over the site list ({best.evaluated} selections enumerated)"),
+        Check("primal_feasibility", float(viol), 1e-12, viol <= 1e-12,
+              "min_separation [m] and keep-out [deg] violations of the selection"),
+    )
+    bound = problem.bound()
+    bound = bound if math.isfinite(bound) else None
+    gap = None if bound is None or not math.isfinite(value) else value - bound
+    cls = "infeasible" if not feasible else "enumerated_optimum" if optimal else "not_optimal_selection"
+    notes = list(problem.notes)
+    if not exact:
+        notes.append(f"the selection is not model-{problem.model} exact: {rep.reason}")
+    return Verification(
+        problem=problem.name, layout=layout.name, layout_status=status, fits=True, reason="", piece=label,
+        objective=value, traces_objective=math.nan, indices=ind, gradient_norm=math.nan, checks=checks,
+        stationary=optimal, feasible=feasible, classification=cls, bound=bound, gap=gap,
+        certified_global=bool(optimal and gap is not None and gap <= problem.certify_tol), notes=tuple(notes),
     )
 
 
@@ -523,6 +620,9 @@ def verification_dict(v: Verification, *, digits: int | None = None) -> dict[str
         "checks": {c.name: {"value": r(c.value), "tol": c.tol, "passed": c.passed, "detail": c.detail}
                    for c in v.checks},
         "multipliers": [r(x) for x in v.multipliers], "active_constraints": list(v.active),
+        **({"active_bounds": [{"param": i, "side": side, "multiplier": r(lam)}
+                              for (i, side), lam in zip(v.active_bounds, v.bound_multipliers, strict=True)]}
+           if v.active_bounds else {}),
         "n_params": v.n_params, "gauge_dim": v.gauge_dim, "tangent_dim": v.tangent_dim,
         "hessian_eigenvalues": [r(x) for x in v.hessian_eigenvalues], "zero_tol": r(v.zero_tol),
         "zero_modes": v.zero_modes, "zero_mode_explanation": dict(v.zero_mode_explanation),

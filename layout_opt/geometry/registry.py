@@ -236,6 +236,13 @@ def _pattern_indices(pat: FacePattern) -> dict[str, float]:
     return {"p_gdop": ind.p_gdop, "w_gdop": ind.w_gdop, "gdop": ind.gdop}
 
 
+def _types_label(types: tuple[int, ...]) -> str:
+    """``types +x:2 ring-z:1 ...`` (counts) for sensors numbered type by type, else one name per sensor."""
+    if list(types) == sorted(types):
+        return "types " + " ".join(f"{TYPE_NAMES[t]}:{types.count(t)}" for t in sorted(set(types)))
+    return "types " + " ".join(TYPE_NAMES[t] for t in types)
+
+
 @dataclass(frozen=True)
 class Sphere(Mount):
     """The sphere |r| = a (``size`` = a [m]).
@@ -283,9 +290,8 @@ class Sphere(Mount):
             floor = problem._bound_traces()
             out = []
             for counts in model9_single_patterns(problem.n):
-                par = Model9SinglePattern(types_of_counts(counts), problem.size)
-                label = "types " + " ".join(f"{TYPE_NAMES[t]}:{c}" for t, c in enumerate(counts) if c)
-                out.append(SubProblem(label, par, "9", floor))
+                types = types_of_counts(counts)
+                out.append(SubProblem(_types_label(types), Model9SinglePattern(types, problem.size), "9", floor))
             return tuple(out)
         if problem.model == "9":
             return self._face_pattern_pieces(problem)
@@ -310,9 +316,9 @@ class Sphere(Mount):
 
     def piece_of_layout(self, problem, layout: Layout) -> SubProblem:
         if problem.model == "9" and problem.units == "single":
-            pat = Model9SinglePattern.of_layout(layout)
-            return SubProblem("types " + " ".join(TYPE_NAMES[t] for t in pat.types),
-                              Model9SinglePattern(types=pat.types, size=problem.size), "9", -math.inf)
+            pat = Model9SinglePattern.of_layout(layout)  # the pattern on the problem's sphere, not the file's size
+            return SubProblem(_types_label(pat.types), Model9SinglePattern(types=pat.types, size=problem.size), "9",
+                              -math.inf)
         if problem.model == "9":
             pat = FacePattern.of_layout(layout)
             return SubProblem("faces " + " ".join(_FACE_NAMES[c] for c in pat.points),
