@@ -17,6 +17,8 @@ Structural decisions, made here once:
 * Discrete pieces of the other mounts and of symmetry: the cube's face-count patterns up to its 48
   symmetries, the orbit combinations of a point group that hold N sensors. Candidate sites are not
   pieces: they are enumerated exactly (:mod:`layout_opt.geometry.sites`).
+* Everything mount-specific (checks, pieces, layout -> piece, bounding radius, notes, dictionary form)
+  is the mount's own, in the mount registry (:mod:`layout_opt.geometry.registry`, ``problem.mounting``).
 * Mounting constraints (min_separation, keep_out) are smooth rows c(theta) <= 0 compiled with the
   indices (:mod:`layout_opt.geometry.constraints`); settings a packing bound proves impossible, and
   max_per_face that cannot hold the units, are rejected before optimising.
@@ -41,7 +43,7 @@ import numpy as np
 from .geometry import UNIT_SIZES, SphereParameterisation, check_units
 from .geometry.base import MountError, SubProblem
 from .geometry.constraints import MountConstraints
-from .geometry.registry import MOUNT_NAMES, Mount, mount_of, plane_resolution_note
+from .geometry.registry import MOUNT_NAMES, Mount, mount_class, mount_of, plane_resolution_note
 from .geometry.sites import SiteSet
 from .model import MODELS, lower_bounds
 from .symbolic import EXTRA_TERMS, TERM_NAMES
@@ -130,8 +132,10 @@ class DesignProblem:
         object.__setattr__(self, "model", str(self.model))
         object.__setattr__(self, "objective", tuple((str(k), float(w)) for k, w in self.objective))
         object.__setattr__(self, "constraints", tuple((str(k), float(m)) for k, m in self.constraints))
-        if self.mount not in MOUNTS:
-            raise ProblemError(f"unknown mount {self.mount!r}; expected one of {', '.join(MOUNTS)}", key="mount")
+        try:
+            mount_class(self.mount)  # the registry's names
+        except MountError as exc:
+            raise ProblemError(str(exc), key=exc.key) from None
         if not (math.isfinite(self.size) and self.size > 0):
             raise ProblemError(f"size must be a positive length in metres, got {self.size!r}", key="size")
         try:

@@ -296,10 +296,14 @@ def _functions(problem: DesignProblem, piece: SubProblem) -> dict[str, Any]:
 
 def tangent_basis(jm: np.ndarray, *, rtol: float = 1e-9) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """From dphi (embedding x n_params): B (n_params x d) with dphi B orthonormal, the orthonormal
-    tangent images E = dphi B (embedding x d), and a gauge basis (n_params x g) spanning ker dphi."""
+    tangent images E = dphi B (embedding x d), and a gauge basis (n_params x g) spanning ker dphi.
+
+    Singular values below rtol * max(s_max, 1) are gauge: at a normalised theta the non-gauge ones are O(1)
+    (unit-vector normalisations have the tangent projector as derivative), so a piece whose map is locally
+    constant (a rigid symmetric orbit, s_max ~ round-off) has d = 0 rather than a round-off direction."""
     _, s, vt = np.linalg.svd(jm, full_matrices=True)
     smax = s[0] if s.size else 0.0
-    d = int(np.sum(s > rtol * smax)) if smax > 0 else 0
+    d = int(np.sum(s > rtol * max(smax, 1.0))) if smax > 0 else 0
     basis = vt[:d].T / s[:d]
     return basis, jm @ basis, vt[d:].T
 
@@ -743,7 +747,7 @@ def relaxation_starts_study(problem: DesignProblem, candidates, *, starts: int =
     lb, ub = piece.param.bounds()
     opts = check_options(solver, {}, n_constraints=problem.n_constraint_rows)
     info = get_solver(solver)
-    unit = {"single": 1, "dual": 2, "triaxial": 3}[problem.units]
+    unit = problem.unit_size
     r = relax(candidates, problem.n // unit, model=problem.compiled_model, criterion="A")
     theta0 = piece.param.from_layout(candidates.layout(r.selection))
     seeds = start_seeds(seed, starts)

@@ -1,4 +1,10 @@
-"""Mounts, parameterisations theta -> layout and sensor units (pure numerics, no I/O)."""
+"""Mounts, parameterisations theta -> layout and sensor units (pure numerics, no I/O).
+
+:mod:`.base` declares the parameterisation interface and the smooth piece; :mod:`.registry` holds one class
+per mount (its checks, pieces, layout -> piece map, bounding radius, box bounds, notes, dictionary form and
+drawing); the parameterisations live in :mod:`.sphere`, :mod:`.mounts`, :mod:`.faces`, :mod:`.model9` and
+:mod:`.orbits`.
+"""
 
 from .base import MountError, Parameterisation, SubProblem
 from .faces import FACE_POINTS, FacePattern, face_patterns, octahedral_group, pattern_floor

@@ -16,7 +16,7 @@ Provable infeasibility (:func:`separation_infeasible`):
 * sphere of radius R: units at chord distance >= d are at angular distance >= gamma = 2 asin(d / 2R),
   so the spherical caps of angular radius gamma / 2 around them are disjoint; each has area
   2 pi R^2 (1 - cos(gamma / 2)), so m (1 - cos(gamma / 2)) <= 2 (and d <= 2R when m >= 2).
-* any mount inside a ball of radius R: balls of radius d / 2 around the units are disjoint and lie in
+* any mount lying within a ball of radius R: balls of radius d / 2 around the units are disjoint and lie in
   the ball of radius R + d / 2, so m (d / 2)^3 <= (R + d / 2)^3 (a weaker volume bound).
 * a board 2a x 2b: discs of radius d / 2 are disjoint inside the (2a + d) x (2b + d) rectangle, so
   m pi d^2 / 4 <= (2a + d)(2b + d).
@@ -115,11 +115,9 @@ def separation_infeasible(d: float, n_units: int, mount: str, *, size: float, ra
     """
     if n_units < 2 or d <= 0:
         return None
-    from .registry import MOUNTS
+    from .registry import mount_class
 
-    if mount not in MOUNTS:
-        raise ValueError(f"unknown mount {mount!r}")
-    return MOUNTS[mount].packing(d, n_units, size=size, radius=radius, half_width=half_width)
+    return mount_class(mount).packing(d, n_units, size=size, radius=radius, half_width=half_width)
 
 
 def cap_packing(d: float, n_units: int, size: float) -> str | None:
@@ -150,7 +148,7 @@ def disc_packing(d: float, n_units: int, a: float, b: float) -> str | None:
 
 
 def ball_packing(d: float, n_units: int, radius: float) -> str | None:
-    """Ball bound for any mount inside the ball of radius ``radius`` [m] (module docstring)."""
+    """Ball bound for any mount lying within the ball of radius ``radius`` [m] (module docstring)."""
     if n_units < 2 or d <= 0:
         return None
     if d > 2 * radius:

@@ -1,8 +1,9 @@
 """Mounts other than the sphere: cube faces, a plane board, a cylinder's lateral surface.
 
-Every class has the interface of :class:`~layout_opt.geometry.sphere.SphereParameterisation`
-(``n_params``, ``symbolic(theta) -> (X = r / a, U)``, ``arrays``, ``layout``, ``random``, ``normalise``,
-``from_layout``, ``bounds``) and is frozen, hashable data (compiled functions are cached per instance).
+Every class is a :class:`~layout_opt.geometry.base.Parameterisation` (``n_params``, ``symbolic(theta) ->
+(X = r / a, U)``, ``arrays``, ``layout``, ``random``, ``normalise``, ``from_layout``, ``bounds``) and is
+frozen, hashable data (compiled functions are cached per instance). What each mount knows beyond its
+parameterisation (checks, pieces, radius, notes, drawing) is in :mod:`layout_opt.geometry.registry`.
 
 Positions (per unit, a = ``size``)::
 

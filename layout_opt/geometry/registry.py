@@ -50,7 +50,8 @@ from .sites import MAX_SELECTIONS, SiteSet, count_selections
 from .units import UNIT_SIZES
 
 __all__ = ["Mount", "Sphere", "SymmetricSphere", "Cube", "Plane", "Cylinder", "Sites", "MountDrawing", "MOUNTS",
-           "MOUNT_NAMES", "MOUNT_KEYS", "mount_of", "mount_from_fields", "plane_resolution_note"]
+           "MOUNT_NAMES", "MOUNT_KEYS", "MOUNT_CLASSES", "mount_class", "mount_of", "mount_from_fields",
+           "plane_resolution_note"]
 
 INDEX_TERMS = ("p_gdop", "w_gdop", "gdop")
 
@@ -268,13 +269,13 @@ class Sphere(Mount):
         a = {"size": 0.035, "mount": "sphere"}
         return (
             {**a, "n": 8, "units": "single", "axes": "free", "model": "6"},
-            {**a, "n": 8, "units": "single", "axes": "tangent", "model": "11"},
+            {**a, "n": 12, "units": "single", "axes": "tangent", "model": "11"},
             {**a, "n": 8, "units": "dual", "axes": "tangent", "model": "6"},
-            {**a, "n": 10, "units": "dual", "axes": "free", "model": "12"},
+            {**a, "n": 12, "units": "dual", "axes": "free", "model": "12"},
             {**a, "n": 9, "units": "triaxial", "axes": "free", "model": "6"},
             {**a, "n": 9, "units": "triaxial", "axes": "aligned", "model": "6"},
-            {**a, "n": 8, "units": "dual", "axes": "tangent", "model": "9"},
-            {**a, "n": 9, "units": "single", "axes": "tangent", "model": "9", "max_pieces": 3},
+            {**a, "n": 10, "units": "dual", "axes": "tangent", "model": "9"},
+            {**a, "n": 10, "units": "single", "axes": "tangent", "model": "9", "max_pieces": 3},
         )
 
     @property
@@ -487,7 +488,7 @@ class Cube(Mount):
         return (
             {**a, "n": 6, "units": "single", "axes": "free", "model": "6", "max_pieces": 3},
             {**a, "n": 8, "units": "dual", "axes": "tangent", "model": "6", "max_pieces": 2},
-            {**a, "n": 9, "units": "triaxial", "axes": "aligned", "model": "12", "max_pieces": 2},
+            {**a, "n": 12, "units": "triaxial", "axes": "aligned", "model": "12", "max_pieces": 2},
             {**a, "n": 6, "units": "single", "axes": "tangent", "model": "6", "max_per_face": 1},
         )
 
@@ -664,7 +665,7 @@ class Cylinder(Mount):
         a = {"size": 0.03, "height": 0.06, "mount": "cylinder"}
         return (
             {**a, "n": 6, "units": "single", "axes": "tangent", "model": "6"},
-            {**a, "n": 8, "units": "dual", "axes": "free", "model": "12"},
+            {**a, "n": 12, "units": "dual", "axes": "free", "model": "12"},
             {**a, "n": 9, "units": "triaxial", "axes": "free", "model": "6"},
         )
 
@@ -832,12 +833,18 @@ MOUNT_KEYS: tuple[str, ...] = tuple(dict.fromkeys(k for cls in MOUNTS.values() f
 MOUNT_CLASSES: tuple[type[Mount], ...] = (Sphere, SymmetricSphere, Cube, Plane, Cylinder, Sites)
 
 
+def mount_class(name: str) -> type[Mount]:
+    """The registered class of mount ``name``; :class:`~.base.MountError` (a ValueError) for an unknown name."""
+    if name not in MOUNTS:
+        raise MountError(f"unknown mount {name!r}; expected one of {', '.join(MOUNT_NAMES)}", key="mount")
+    return MOUNTS[name]
+
+
 def mount_from_fields(mount: str, size: float, *, half_width: float | None = None, height: float | None = None,
                       sites: SiteSet | None = None, symmetry: str | None = None) -> Mount:
     """The mount named ``mount`` with these parameters; ValueError for an unknown name."""
-    if mount not in MOUNTS:
-        raise ValueError(f"unknown mount {mount!r}; expected one of {', '.join(MOUNT_NAMES)}")
-    return MOUNTS[mount].from_fields(size, half_width=half_width, height=height, sites=sites, symmetry=symmetry)
+    return mount_class(mount).from_fields(size, half_width=half_width, height=height, sites=sites,
+                                          symmetry=symmetry)
 
 
 def mount_of(problem) -> Mount:
