@@ -33,9 +33,11 @@ def _case(name: str):
 
 SPHERE = ["paper-sphere-dual-12", "paper-sphere-dual-12-model6", "paper-sphere-dual-12-oh", "triaxial-12",
           "sphere-constrained-10"]
+_SLOW = {"paper-sphere-dual-12-model6", "sphere-constrained-10"}  # no box bounds, covered by test_verify too
 
 
-@pytest.mark.parametrize("name", [*BOUNDED, "sites-housing-8", *SPHERE])
+@pytest.mark.parametrize("name", [*BOUNDED, "sites-housing-8",
+                                  *(pytest.param(n, marks=pytest.mark.slow) if n in _SLOW else n for n in SPHERE)])
 def test_verify_agrees_with_the_committed_certificate(name):
     problem, layout, result = _case(name)
     v = verify(problem, layout)
