@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from .model import MODELS, Evaluation, ModelReport, decoder, lower_bounds, noise_sigma
+from .model import MODELS, Evaluation, Indices, ModelReport, decoder, lower_bounds, noise_sigma
 
 __all__ = ["evaluation_dict", "model_dict", "evaluation_table", "fmt"]
 
@@ -32,6 +32,20 @@ def layout_units(lay) -> str:
         if not (np.allclose(u @ u.T, np.eye(k), atol=1e-9) and np.allclose(p, p[0], atol=1e-12)):
             return "single"
     return "triaxial" if k == 3 else "dual"
+
+
+def layout_bounds(lay) -> Indices:
+    """The closed-form lower bounds for the layout's radius ratio rho = max |r_i| / a and unit kind.
+
+    rho^2 N = 0 (every sensor at the origin, or rho so small that its square underflows) leaves w' without
+    any lever arm: its bound and GDOP's are infinite, p''GDOP's is 3 / sqrt(N) as for any rho.
+    """
+    rho = lay.bounding_radius / lay.size
+    units = layout_units(lay)
+    if rho * rho * lay.n > 0:
+        return lower_bounds(lay.n, radius_ratio=rho, units=units)
+    p = lower_bounds(lay.n, radius_ratio=1.0, units=units).p_gdop
+    return Indices(p, math.inf, math.inf, "every sensor at the origin: no lever arm, w' is not observable")
 
 
 def _num(x: float) -> float | None:
@@ -78,7 +92,7 @@ def evaluation_dict(
     lay = ev.layout
     rho = lay.bounding_radius / lay.size
     units = layout_units(lay)
-    bound = lower_bounds(lay.n, radius_ratio=max(rho, 1e-300), units=units)
+    bound = layout_bounds(lay)
     out: dict[str, Any] = {
         "name": lay.name,
         "n": lay.n,
@@ -128,8 +142,8 @@ def fmt(x: float | None, digits: int = 4) -> str:
     return f"{x:.{digits}f}"
 
 
-def evaluation_table(ev: Evaluation, *, noise: dict | None = None) -> str:
-    """Readable text report of an evaluation."""
+def evaluation_table(ev: Evaluation, *, noise: dict | None = None, headline: str | None = None) -> str:
+    """Readable text report of an evaluation; ``headline`` (one line) follows the paper's indices."""
     lay = ev.layout
     lines = [
         f"layout {lay.name}: N = {lay.n}, a = {lay.size:g} m, bounding radius {lay.bounding_radius:g} m"
@@ -138,7 +152,7 @@ def evaluation_table(ev: Evaluation, *, noise: dict | None = None) -> str:
     if lay.meta.get("source"):
         lines.append(f"source: {lay.meta['source']}")
     units = layout_units(lay)
-    b = lower_bounds(lay.n, radius_ratio=max(lay.bounding_radius / lay.size, 1e-300), units=units)
+    b = layout_bounds(lay)
     lines.append(
         f"paper's 6-column indices (Eq. 14-18, w' normalised by a):  p''GDOP {fmt(ev.paper.p_gdop)}   "
         f"w'GDOP {fmt(ev.paper.w_gdop)}   GDOP {fmt(ev.paper.gdop)}"
@@ -149,6 +163,10 @@ def evaluation_table(ev: Evaluation, *, noise: dict | None = None) -> str:
     )
     if ev.paper.reason:
         lines.append(f"  note: {ev.paper.reason}")
+    if b.reason:
+        lines.append(f"  note: {b.reason}")
+    if headline:
+        lines.append(headline)
     lines.append("")
     head = f"{'model':>5} {'valid':>5} {'rank':>4} {'redund':>6} {'p_gdop':>8} {'w_gdop':>8} {'gdop':>8}" \
            f" {'p_gain':>8} {'w_gain':>8} {'nuis.rank':>9} {'nuis.cond':>9}"

@@ -415,7 +415,10 @@ def verify(problem: DesignProblem, layout: Layout, *, tol: Tolerances | None = N
     z = _null(a_red.T, d) if active else np.eye(d)
     h_red = z.T @ basis.T @ hl @ basis @ z
     h_red = (h_red + h_red.T) / 2
-    eig, vec = np.linalg.eigh(h_red) if h_red.size else (np.zeros(0), np.zeros((0, 0)))
+    try:
+        eig, vec = np.linalg.eigh(h_red) if h_red.size else (np.zeros(0), np.zeros((0, 0)))
+    except np.linalg.LinAlgError:  # a degenerate layout (objective not finite, H not finite): no spectrum
+        eig, vec = np.full(h_red.shape[0], np.nan), np.full(h_red.shape, np.nan)
     scale = float(np.max(np.abs(eig))) if eig.size else 0.0
     ztol = max(tol.zero * scale, tol.zero_abs)
     zero = np.abs(eig) <= ztol

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import sys
 from pathlib import Path
 
+from ..config.common import check_workers
 from ..config.layout_file import load_layout
 from ..config.problem import load_problem_file
 from ..errors import InputError
@@ -22,7 +24,9 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", metavar="DIR", help="result directory (default results/<name>/)")
     p.add_argument("--starts", type=int, metavar="K", help="number of random starts (overrides the file)")
     p.add_argument("--seed", type=int, metavar="S", help="run seed (overrides the file)")
-    p.add_argument("--workers", type=int, metavar="W", help="worker processes (overrides the file)")
+    p.add_argument("--workers", type=int, metavar="W",
+                   help="worker processes (overrides the file); at most the CPU cores unless --force-workers")
+    p.add_argument("--force-workers", action="store_true", help="allow more workers than CPU cores")
     p.add_argument("--solver", metavar="NAME", help="solver (overrides the file), e.g. ipopt, nlopt:LD_SLSQP")
     p.add_argument("--reference", action="append", default=[], metavar="LAYOUT",
                    help="also evaluate this layout file as a start point (stationarity); repeatable")
@@ -61,6 +65,8 @@ def run(args: argparse.Namespace) -> int:
     starts = args.starts or solver.starts
     seed = solver.seed if args.seed is None else args.seed
     workers = args.workers or solver.workers
+    check_workers(workers, force=args.force_workers, source="--workers" if args.workers else "solver.workers",
+                  file=None if args.workers else args.problem)
     try:
         from ..optimize import check_options
 
@@ -83,6 +89,9 @@ def run(args: argparse.Namespace) -> int:
                       progress=bar)
     if bar.enabled and result.partial:
         sys.stderr.write("\n")
+    if result.best_layout is not None:  # the layout file records the model it was designed for
+        lay = result.best_layout
+        result = dataclasses.replace(result, best_layout=lay.replace(meta={**lay.meta, "design_model": problem.model}))
     data = result_dict(result, references=references)
     out = Path(args.out) if args.out else Path("results") / problem.name
     _write(out, result, data)

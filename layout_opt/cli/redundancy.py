@@ -10,7 +10,7 @@ import argparse
 import math
 from pathlib import Path
 
-from ..config.layout_file import load_layout
+from ..config.layout_file import choose_model, load_layout
 from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, dump_json
 from ..model import MODELS, Layout
@@ -35,8 +35,8 @@ __all__ = ["HELP", "configure", "run", "analyse", "write_reference_results"]
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", help="layout YAML file")
     p.add_argument("--model", choices=list(MODELS),
-                   help="decoding model (default: the first of 9, 11, 12 that is valid for the layout and "
-                        "identifies (f, alpha), else 6)")
+                   help="decoding model (default: the layout's design_model, else the first of 9, 11, 12 that "
+                        "is valid for the layout and identifies (f, alpha), else 6)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.add_argument("--fdi", action="store_true", help="simulate the parity (GLR) test with bias and step faults")
     p.add_argument("--seed", type=int, default=0, help="seed of the simulation (and of pattern sampling), 0")
@@ -107,7 +107,9 @@ def run(args: argparse.Namespace) -> int:
     if layout.n < 6:
         raise InputError(f"expected at least 6 accelerometers (six unknowns p'', w'), got {layout.n}",
                          file=args.file, key="accelerometers")
-    model = args.model or default_model(layout)
+    choice = choose_model(layout, given=((args.model, "--model"),), default=lambda: default_model(layout),
+                          default_why="the first of 9, 11, 12 valid for the layout that identifies (f, alpha), else 6")
+    model = choice["model"]
     size = layout.n**2 * args.trials * args.samples
     if args.fdi and size > FDI_LIMIT:
         raise InputError(f"--fdi with N = {layout.n}: N^2 x --trials x --samples = {size:.3g} readings is "
@@ -119,7 +121,8 @@ def run(args: argparse.Namespace) -> int:
     data, par = analyse(layout, model, fdi=args.fdi, seed=args.seed, trials=args.trials, samples=args.samples,
                         sigma=args.sigma, fault=args.fault, false_alarm=args.false_alarm,
                         max_patterns=args.max_patterns, motion=args.motion)
-    text = report_text(data)
+    data["model_choice"] = choice
+    text = f"decoding with {choice['text']}\n" + report_text(data)
     if args.out:
         with atomic_directory(args.out) as tmp:
             _write_one(Path(tmp), "redundancy", data, par, text)

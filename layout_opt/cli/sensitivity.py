@@ -9,8 +9,8 @@ from __future__ import annotations
 import argparse
 import math
 
-from ..config.layout_file import load_layout
-from ..config.sensitivity import load_sensitivity_section
+from ..config.layout_file import choose_model, load_layout
+from ..config.sensitivity import load_sensitivity_file
 from ..errors import InputError
 from ..io import dump_json
 from ..model import MODELS, evaluate_model
@@ -36,9 +36,14 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--samples: expected an integer >= 2, got {args.samples}")
     if args.seed is not None and args.seed < 0:
         raise InputError(f"--seed: expected a non-negative integer, got {args.seed}")
-    spec = load_sensitivity_section(args.problem)
+    spec, problem_model = load_sensitivity_file(args.problem)
     layout = load_layout(args.layout)
-    model = spec.model
+    # the section's own model, else the layout's design model, else the problem file's model, else 9
+    choice = choose_model(layout, given=((spec.model if "model" in spec.model_fields_set else None,
+                                          "the sensitivity section's model"),),
+                          after=((problem_model, "the problem file's model"),), default=spec.model,
+                          default_why="the paper's decoder")
+    model = choice["model"]
     need = MODELS[model].n_unknowns
     if layout.n < need:
         raise InputError(f"model {model} has {need} unknowns and needs at least {need} accelerometers, "
@@ -59,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
         "layout_status": layout.meta.get("status"),
         "size": layout.size,
         "model": model,
+        "model_choice": choice,
         "model_valid": report.valid,
         "distribution": errors.distribution,
         "position_error": errors.position,
@@ -103,6 +109,7 @@ def _table(d: dict) -> str:
     lines = [
         f"installation-error sensitivity of {d['layout']}{status}, a = {d['size'] * 1000:g} mm, model {d['model']}"
         + ("" if d["model_valid"] else " (MISSPECIFIED for this layout)"),
+        f"decoding with {d['model_choice']['text']}",
         f"errors: position {d['position_error'] * 1000:g} mm, axis {d['axis_error']:g} rad, "
         f"{d['distribution']}; scale {d['scale_factor_error']:g}, bias {d['bias_error']:g} m/s^2; gravity {grav}",
         f"{d['states']} motion state(s), {d['samples']} samples, seed {d['seed']} ({d['seconds']:.3g} s)",

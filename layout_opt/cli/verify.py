@@ -12,8 +12,8 @@ import math
 from pathlib import Path
 
 from ..config.common import read_yaml_mapping
-from ..config.layout_file import load_layout
-from ..config.problem import load_problem_file
+from ..config.layout_file import choose_model, design_model, load_layout
+from ..config.problem import load_problem_file, problem_from_mapping
 from ..errors import InputError
 from ..io import atomic_write_text, dump_json
 from ..verify import Tolerances, verification_dict, verify
@@ -66,8 +66,19 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("expected LAYOUT and --problem PROBLEM.yaml (or --table DIR)")
     problem, _, _ = load_problem_file(args.problem)
     layout = load_layout(args.layout)
+    # the problem file's model when it names one, else the layout's design model, else problem files' default 6
+    raw = read_yaml_mapping(args.problem, what="problem")
+    choice = choose_model(layout, given=((problem.model if "model" in raw else None, "the problem's model"),),
+                          default=problem.model, default_why="the model of a problem file without model:")
+    if choice["model"] != problem.model:
+        problem, _ = problem_from_mapping({**raw, "model": choice["model"]}, file=args.problem)
     v = verify(problem, layout, tol=tol)
     data = verification_dict(v)
+    data["model_choice"] = choice
+    dm = design_model(layout)
+    if dm is not None and dm != choice["model"]:
+        data["notes"] = [*data.get("notes", []), f"the layout was designed for model {dm}, checked with "
+                         f"{choice['text']}"]
     if args.json:
         print(dump_json(data), end="")
     else:
@@ -75,30 +86,44 @@ def run(args: argparse.Namespace) -> int:
     return 0 if v.fits else 1
 
 
+def _g(x, spec: str) -> str:
+    """A number of the summary: ``format(x, spec)`` ('inf', 'nan' as such), 'none' for None."""
+    return "none" if x is None else format(x, spec)
+
+
 def summary_text(d: dict) -> str:
-    """Human-readable lines of one verification dict."""
+    """Human-readable lines of one verification dict (every value may be None: a degenerate layout)."""
     lines = [f"layout {d['layout']} ({d['layout_status'] or 'no status'}) as a point of problem {d['problem']}"]
+    if d.get("model_choice"):
+        lines.append(f"checked with {d['model_choice']['text']}")
     if not d["fits"]:
         lines.append(f"classification: not_on_mount ({d['reason']})")
         return "\n".join(lines)
     lines.append(f"piece {d['piece']}: {d['n_params']} parameters = {d['tangent_dim']} tangent + "
                  f"{d['gauge_dim']} gauge directions (null by construction, projected out)")
     ind = d["indices"]
-    lines.append(f"objective {d['objective']:.9g} (p_gdop {ind['p_gdop']:.6f}, w_gdop {ind['w_gdop']:.6f}, "
-                 f"gdop {ind['gdop']:.6f})")
+    lines.append(f"objective {_g(d['objective'], '.9g')} (p_gdop {_g(ind['p_gdop'], '.6f')}, "
+                 f"w_gdop {_g(ind['w_gdop'], '.6f')}, gdop {_g(ind['gdop'], '.6f')})")
+    degenerate = d["objective"] is None or not math.isfinite(d["objective"])
+    if degenerate:
+        lines.append("degenerate layout: the objective is not finite (the problem's model does not identify its "
+                     "unknowns from this layout); no derivatives, Hessian or zero modes exist here")
     for name, c in d["checks"].items():
-        lines.append(f"  {name:<20s} {c['value']:.3g} (tol {c['tol']:.3g}) {'ok' if c['passed'] else 'FAILED'}")
+        lines.append(f"  {name:<20s} {_g(c['value'], '.3g')} (tol {_g(c['tol'], '.3g')}) "
+                     f"{'ok' if c['passed'] else 'FAILED'}")
     eig = d["hessian_eigenvalues"]
-    if eig:
-        lines.append(f"Hessian of the Lagrangian on the tangent space: {len(eig)} eigenvalues, min {eig[0]:.3g}, "
-                     f"max {eig[-1]:.3g}; {d['zero_modes']} zero modes (|eig| <= {d['zero_tol']:.3g})")
-    ex = d["zero_mode_explanation"]
-    lines.append("zero modes: " + ", ".join(f"{k} {v}" for k, v in ex.items()))
-    if d["rotation_residual"] is not None:
-        lines.append(f"rotation generators: |H v| / |v| <= {d['rotation_residual']:.3g}")
+    if eig and not degenerate:
+        lines.append(f"Hessian of the Lagrangian on the tangent space: {len(eig)} eigenvalues, "
+                     f"min {_g(eig[0], '.3g')}, max {_g(eig[-1], '.3g')}; {d['zero_modes']} zero modes "
+                     f"(|eig| <= {_g(d['zero_tol'], '.3g')})")
+    if not degenerate:
+        ex = d["zero_mode_explanation"]
+        lines.append("zero modes: " + ", ".join(f"{k} {v}" for k, v in ex.items()))
+        if d["rotation_residual"] is not None:
+            lines.append(f"rotation generators: |H v| / |v| <= {d['rotation_residual']:.3g}")
     lines.append(f"classification: {d['classification']}")
     if d["bound"] is not None:
-        lines.append(f"closed-form bound {d['bound']:.9g}, gap {d['gap']:.3g}: "
+        lines.append(f"closed-form bound {_g(d['bound'], '.9g')}, gap {_g(d['gap'], '.3g')}: "
                      + ("CERTIFIED global minimum" if d["certified_global"] else "not certified"))
     for note in d["notes"]:
         lines.append(f"note: {note}")
@@ -155,8 +180,9 @@ def table_markdown(rows: list[dict]) -> str:
         zm = (f"{d['zero_modes']} ({ex['rotations']} / {ex['point_rotations']} / {ex['unit_axes']} / "
               f"{ex['information']} / {ex['unexplained']})")
         eig = d["hessian_eigenvalues"]
-        out.append(f"| {d['problem']} | {d['layout']} ({st}) | yes ({d['piece']}) | {d['objective']:.6f} | "
-                   f"{d['bound']:.6f} | {d['gradient_norm']:.3g} | {eig[0]:.3g} | {zm} | "
+        out.append(f"| {d['problem']} | {d['layout']} ({st}) | yes ({d['piece']}) | {_g(d['objective'], '.6f')} | "
+                   f"{_g(d['bound'], '.6f')} | {_g(d['gradient_norm'], '.3g')} | "
+                   f"{_g(eig[0] if eig else None, '.3g')} | {zm} | "
                    f"{d['classification']} | {'yes' if d['certified_global'] else 'no'} |")
     return "\n".join(out) + "\n"
 

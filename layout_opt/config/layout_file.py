@@ -8,11 +8,15 @@
     source: ...                       # optional: where the geometry comes from
     status: documented                # optional: documented | reconstruction | guess | derived | optimised
     units: [[A1, A2], [A3, A4]]       # optional: sensor names grouped into dual/triaxial units
+    design_model: "6"                 # optional: the decoding model the layout was designed for ("6" | "9" |
+                                      # "11" | "12"); written by `layout-opt optimize`, the analyses' default
     meta: {...}                       # optional: anything else, carried along untouched
     accelerometers:                   # required, one entry per single-axis accelerometer
       - {name: A1, position: [0.035, 0, 0], axis: [0, 0, 1]}   # position [m], axis non-zero
 
-Axes are normalised on load. Every error is one line: file, key path, what was expected.
+Axes are normalised on load. Every error is one line: file, key path, what was expected. ``size`` must lie
+in 1 um .. 1 km (:data:`~layout_opt.config.common.SIZE_RANGE`); outside 1 mm .. 10 m it is accepted with a
+warning line on stderr.
 """
 
 from __future__ import annotations
@@ -22,13 +26,59 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, field_validator, model_validator
 
-from ..errors import InputError
-from ..model.layout import Layout
-from .common import as_file_name, as_positive, as_vector3, read_yaml_mapping, validate_model
+from ..errors import InputError, short_repr
+from ..model.layout import Layout, LayoutError
+from .common import (
+    as_file_name,
+    as_size,
+    as_vector3,
+    read_yaml_mapping,
+    validate_model,
+    warn_unusual_size,
+)
 
-__all__ = ["LayoutFile", "load_layout", "layout_from_mapping", "STATUSES"]
+__all__ = ["LayoutFile", "load_layout", "layout_from_mapping", "STATUSES", "MODEL_NAMES", "as_model_name",
+           "design_model", "choose_model"]
 
 STATUSES = ("documented", "reconstruction", "guess", "derived", "optimised")
+MODEL_NAMES = ("6", "9", "11", "12")
+
+
+def as_model_name(value: Any) -> str:
+    """A decoding model name ("6", "9", "11", "12"; an integer is accepted too); ValueError otherwise."""
+    s = str(value) if isinstance(value, (int, str)) and not isinstance(value, bool) else None
+    if s not in MODEL_NAMES:
+        raise ValueError(f"expected one of '6', '9', '11', '12', got {short_repr(value)}")
+    return s
+
+
+def design_model(layout: Layout) -> str | None:
+    """The model the layout was designed for (the layout file's ``design_model``), if recorded."""
+    value = layout.meta.get("design_model")
+    return str(value) if value is not None else None
+
+
+def choose_model(layout: Layout, *, given: tuple = (), after: tuple = (), default: Any,
+                 default_why: str) -> dict[str, str]:
+    """The decoding model of an analysis and why: the first of ``given`` (``(model or None, reason)`` pairs,
+    e.g. a command-line flag), the layout's :func:`design_model`, ``after`` (pairs), else ``default``
+    (a model name, or a callable returning one) - which the text then calls a default.
+
+    Returns ``{"model", "source", "text"}``; ``source`` is ``"given"``, ``"design_model"`` or ``"default"``,
+    ``text`` e.g. ``"model 6 (the model this layout was designed for)"``.
+    """
+    for model, why in given:
+        if model is not None:
+            return {"model": str(model), "source": "given", "text": f"model {model} ({why})"}
+    dm = design_model(layout)
+    if dm is not None:
+        return {"model": dm, "source": "design_model", "text": f"model {dm} (the model this layout was designed for)"}
+    for model, why in after:
+        if model is not None:
+            return {"model": str(model), "source": "given", "text": f"model {model} ({why})"}
+    model = default() if callable(default) else default
+    return {"model": str(model), "source": "default",
+            "text": f"model {model} (a default: {default_why}; the layout file records no design_model)"}
 
 
 class AccelerometerEntry(BaseModel):
@@ -42,7 +92,7 @@ class AccelerometerEntry(BaseModel):
     @classmethod
     def _name(cls, v: Any) -> str:
         if not isinstance(v, str) or not v.strip():
-            raise ValueError(f"expected a non-empty string, got {v!r}")
+            raise ValueError(f"expected a non-empty string, got {short_repr(v)}")
         return v
 
     @field_validator("position", mode="before")
@@ -68,6 +118,7 @@ class LayoutFile(BaseModel):
     source: str | None = None
     status: str | None = None
     units: list[list[str]] | None = None
+    design_model: Any = None
     meta: dict[str, Any] | None = None
 
     @field_validator("name", mode="before")
@@ -78,20 +129,25 @@ class LayoutFile(BaseModel):
     @field_validator("size", mode="before")
     @classmethod
     def _size(cls, v: Any) -> float:
-        return as_positive(v, "the normalising length a in metres")
+        return as_size(v, "the normalising length a in metres")
+
+    @field_validator("design_model", mode="before")
+    @classmethod
+    def _design_model(cls, v: Any) -> str | None:
+        return None if v is None else as_model_name(v)
 
     @field_validator("accelerometers", mode="before")
     @classmethod
     def _accels(cls, v: Any) -> Any:
         if not isinstance(v, list) or not v:
-            raise ValueError(f"expected a non-empty list of accelerometers, got {v!r}")
+            raise ValueError(f"expected a non-empty list of accelerometers, got {short_repr(v)}")
         return v
 
     @field_validator("status")
     @classmethod
     def _status(cls, v: str | None) -> str | None:
         if v is not None and v not in STATUSES:
-            raise ValueError(f"expected one of {', '.join(STATUSES)}, got {v!r}")
+            raise ValueError(f"expected one of {', '.join(STATUSES)}, got {short_repr(v)}")
         return v
 
     @model_validator(mode="after")
@@ -100,7 +156,7 @@ class LayoutFile(BaseModel):
         for i, acc in enumerate(self.accelerometers):
             if acc.name in seen:
                 raise ValueError(
-                    f"accelerometers[{i}].name: duplicate name {acc.name!r} "
+                    f"accelerometers[{i}].name: duplicate name {short_repr(acc.name)} "
                     f"(also accelerometers[{seen[acc.name]}])"
                 )
             seen[acc.name] = i
@@ -109,9 +165,9 @@ class LayoutFile(BaseModel):
             for k, group in enumerate(self.units):
                 for nm in group:
                     if nm not in seen:
-                        raise ValueError(f"units[{k}]: unknown accelerometer {nm!r}")
+                        raise ValueError(f"units[{k}]: unknown accelerometer {short_repr(nm)}")
                     if nm in used:
-                        raise ValueError(f"units[{k}]: accelerometer {nm!r} is in two units")
+                        raise ValueError(f"units[{k}]: accelerometer {short_repr(nm)} is in two units")
                     used.add(nm)
         return self
 
@@ -139,14 +195,23 @@ def layout_from_mapping(data: Any, *, file: str | None = None) -> Layout:
         meta["units"] = [list(g) for g in spec.units]
     if spec.meta is not None:
         meta["meta"] = dict(spec.meta)
-    return Layout(
-        name=spec.name,
-        size=spec.size,
-        positions=[a.position for a in spec.accelerometers],
-        axes=[a.axis for a in spec.accelerometers],
-        names=tuple(a.name for a in spec.accelerometers),
-        meta=meta,
-    )
+    if spec.design_model is not None:
+        meta["design_model"] = spec.design_model
+    try:
+        layout = Layout(
+            name=spec.name,
+            size=spec.size,
+            positions=[a.position for a in spec.accelerometers],
+            axes=[a.axis for a in spec.accelerometers],
+            names=tuple(a.name for a in spec.accelerometers),
+            meta=meta,
+        )
+    except LayoutError as exc:  # derived values (lever ratios, axis norms) out of range
+        key = ("size" if exc.field == "size" else "accelerometers" if exc.index is None
+               else f"accelerometers[{exc.index}].{exc.field}")
+        raise InputError(str(exc), file=file, key=key) from None
+    warn_unusual_size(layout.size, file=file, key="size")
+    return layout
 
 
 def load_layout(path: str | Path) -> Layout:

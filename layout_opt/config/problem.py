@@ -40,13 +40,29 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from ..errors import InputError
+from ..errors import InputError, short_repr
+from ..model.layout import MAX_LEVER_RATIO
 from ..problem import DesignProblem, ProblemError
-from .common import as_file_name, as_nonnegative, as_positive, as_vector3, read_yaml_mapping, validate_model
+from .common import (
+    as_file_name,
+    as_nonnegative,
+    as_positive,
+    as_size,
+    as_vector3,
+    read_yaml_mapping,
+    validate_model,
+    warn_unusual_size,
+)
+from .layout_file import as_model_name
 
 __all__ = ["ProblemFile", "SolverSpec", "load_problem", "load_problem_file", "problem_from_mapping"]
 
 Term = Literal["p_gdop", "w_gdop", "gdop", "sensitivity", "worst_failure_gdop"]
+
+MAX_COUNT = 1_000_000  # ceiling of the counts (n, starts, ...) a file may give; the commands' own limits are lower
+
+# keys that describe one mount only; given with another mount they are an error
+MOUNT_KEYS = {"half_width": "plane", "height": "cylinder", "sites": "sites", "max_per_face": "cube"}
 
 
 class IsolableSpec(BaseModel):
@@ -60,7 +76,7 @@ class IsolableSpec(BaseModel):
     def _angle(cls, v: Any) -> float:
         x = as_positive(v, "smallest angle between parity vectors [deg]")
         if x >= 90:
-            raise ValueError(f"expected an angle below 90 degrees, got {v!r}")
+            raise ValueError(f"expected an angle below 90 degrees, got {short_repr(v)}")
         return x
 
     @field_validator("min_detectability", mode="before")
@@ -111,7 +127,7 @@ class KeepOutSpec(BaseModel):
     def _angle(cls, v: Any) -> float:
         x = as_positive(v, "cone half-angle [deg]")
         if x >= 180:
-            raise ValueError(f"expected a half-angle below 180 degrees, got {v!r}")
+            raise ValueError(f"expected a half-angle below 180 degrees, got {short_repr(v)}")
         return x
 
 
@@ -134,9 +150,9 @@ class SolverSpec(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     name: str = "ipopt"
-    starts: int = Field(default=20, ge=1)
-    seed: int = Field(default=0, ge=0)
-    workers: int = Field(default=1, ge=1)
+    starts: int = Field(default=20, ge=1, le=MAX_COUNT)
+    seed: int = Field(default=0, ge=0, le=2**64 - 1)
+    workers: int = Field(default=1, ge=1, le=MAX_COUNT)  # above the cores: refused by the commands
     options: dict[str, Any] = Field(default_factory=dict)
 
 
@@ -147,7 +163,7 @@ class ProblemFile(BaseModel):
 
     name: str
     description: str = ""
-    n: int = Field(ge=1)
+    n: int = Field(ge=1, le=MAX_COUNT)
     size: Any
     mount: Literal["sphere", "cube", "plane", "cylinder", "sites"] = "sphere"
     half_width: Any = None
@@ -156,8 +172,8 @@ class ProblemFile(BaseModel):
     symmetry: Any = None
     min_separation: Any = None
     keep_out: list[KeepOutSpec] = Field(default_factory=list)
-    max_per_face: int | None = Field(default=None, ge=1)
-    max_pieces: int = Field(default=8, ge=1)
+    max_per_face: int | None = Field(default=None, ge=1, le=MAX_COUNT)
+    max_pieces: int = Field(default=8, ge=1, le=MAX_COUNT)
     units: Literal["single", "dual", "triaxial"]
     axes: Literal["free", "tangent", "aligned"]
     model: Any = "6"
@@ -177,7 +193,7 @@ class ProblemFile(BaseModel):
     @field_validator("size", mode="before")
     @classmethod
     def _size(cls, v: Any) -> float:
-        return as_positive(v, "a [m]: sphere radius, cube half-side, board half-length or cylinder radius")
+        return as_size(v, "a [m]: sphere radius, cube half-side, board half-length or cylinder radius")
 
     @field_validator("symmetry", mode="before")
     @classmethod
@@ -187,9 +203,15 @@ class ProblemFile(BaseModel):
             return v
         if isinstance(v, dict) and list(v) == ["mirror"] and v["mirror"] in ("xy", "yz", "zx"):
             return f"mirror:{v['mirror']}"
-        raise ValueError(f"expected a point-group name (e.g. Oh, D4, mirror:xy) or {{mirror: xy|yz|zx}}, got {v!r}")
+        raise ValueError("expected a point-group name (e.g. Oh, D4, mirror:xy) or {mirror: xy|yz|zx}, "
+                         f"got {short_repr(v)}")
 
-    @field_validator("half_width", "height", "min_separation", mode="before")
+    @field_validator("half_width", "height", mode="before")
+    @classmethod
+    def _mount_lengths(cls, v: Any) -> float | None:
+        return None if v is None else as_size(v, "length [m]")
+
+    @field_validator("min_separation", mode="before")
     @classmethod
     def _lengths(cls, v: Any) -> float | None:
         return None if v is None else as_positive(v, "length [m]")
@@ -202,10 +224,7 @@ class ProblemFile(BaseModel):
     @field_validator("model", mode="before")
     @classmethod
     def _model(cls, v: Any) -> str:
-        s = str(v) if isinstance(v, (int, str)) and not isinstance(v, bool) else None
-        if s not in ("6", "9", "11", "12"):
-            raise ValueError(f"expected one of '6', '9', '11', '12', got {v!r}")
-        return s
+        return as_model_name(v)
 
     @field_validator("objective", mode="before")
     @classmethod
@@ -217,10 +236,11 @@ class ProblemFile(BaseModel):
             out = {}
             for k, w in v["weighted"].items():
                 if k not in names:
-                    raise ValueError(f"unknown index {k!r} in weighted (allowed: {', '.join(names)})")
+                    raise ValueError(f"unknown index {short_repr(k)} in weighted (allowed: {', '.join(names)})")
                 out[k] = as_positive(w, f"weight of {k}")
             return out
-        raise ValueError(f"expected one of {', '.join(names)} or {{weighted: {{index: weight, ...}}}}, got {v!r}")
+        raise ValueError(f"expected one of {', '.join(names)} or {{weighted: {{index: weight, ...}}}}, "
+                         f"got {short_repr(v)}")
 
 
 def problem_from_mapping(data: dict[str, Any], *, file: str | None = None) -> tuple[DesignProblem, SolverSpec]:
@@ -236,18 +256,23 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
     from ..optimize.solvers import check_options
 
     spec: ProblemFile = validate_model(ProblemFile, data, file=file)  # type: ignore[assignment]
+    for key, mount in MOUNT_KEYS.items():  # keys of one mount are refused on the others (not silently ignored)
+        if getattr(spec, key) is not None and spec.mount != mount:
+            raise InputError(f"applies to mount: {mount} only, not to mount: {spec.mount}", file=file, key=key)
+    for key in ("size", "half_width", "height"):
+        warn_unusual_size(getattr(spec, key), file=file, key=key)
     objective = tuple(spec.objective.items())
     sens_json = None
     if spec.sensitivity is not None:  # the same section `layout-opt sensitivity` reads, validated the same way
         from .sensitivity import sensitivity_from_mapping
 
-        sens_json = sensitivity_from_mapping(spec.sensitivity, file=file).model_dump_json(exclude_none=True)
+        # without its own model: the problem's (the model the design is decoded with)
+        sens_json = sensitivity_from_mapping(spec.sensitivity, file=file, default_model=spec.model
+                                             ).model_dump_json(exclude_none=True)
     iso = [c.isolable for c in spec.constraints if c.isolable is not None]
     if len(iso) > 1:
         raise InputError("at most one isolable constraint", file=file, key="constraints")
     sites = _sites(spec, file) if spec.sites is not None else None
-    if spec.sites is not None and spec.mount != "sites":
-        raise InputError("sites: applies to mount: sites only", file=file, key="sites")
     try:
         problem = DesignProblem(
             name=spec.name, n=spec.n, size=spec.size, units=spec.units, axes=spec.axes, model=spec.model,
@@ -288,6 +313,10 @@ def _sites(spec: ProblemFile, file: str | None):
     k = {"single": 1, "dual": 2, "triaxial": 3}[spec.units]
     points, axes = [], []
     for i, site in enumerate(spec.sites):
+        lever = max(abs(x) for x in site.point) / spec.size
+        if lever > MAX_LEVER_RATIO:
+            raise InputError(f"|point| / size above {MAX_LEVER_RATIO:g}: point and size must both be in metres",
+                             file=file, key=f"sites[{i}].point")
         points.append(tuple(site.point))
         if site.axes is None:
             axes.append(default_site_axes(spec.units))
@@ -299,10 +328,13 @@ def _sites(spec: ProblemFile, file: str | None):
                 vecs = [as_vector3(entry, nonzero=True)] if k == 1 else [as_vector3(v, nonzero=True) for v in entry]
             except (ValueError, TypeError):
                 what = "a vector [x, y, z]" if k == 1 else f"a list of {k} vectors"
-                raise InputError(f"expected {what} ({spec.units} units), got {entry!r}", file=file, key=key) from None
+                raise InputError(f"expected {what} ({spec.units} units), got {short_repr(entry)}",
+                                 file=file, key=key) from None
             if len(vecs) != k:
                 raise InputError(f"expected {k} axes per set ({spec.units} units), got {len(vecs)}", file=file, key=key)
-            u = np.array(vecs) / np.linalg.norm(vecs, axis=1, keepdims=True)
+            u = np.array(vecs)
+            u = u / np.max(np.abs(u), axis=1, keepdims=True)  # no overflow of |u|^2 for huge components
+            u = u / np.linalg.norm(u, axis=1, keepdims=True)
             if np.max(np.abs(u @ u.T - np.eye(k))) > 1e-6:
                 raise InputError("the axes of a set must be mutually orthogonal", file=file, key=key)
             sets.append(tuple(tuple(float(x) for x in v) for v in u))

@@ -43,9 +43,10 @@ from ..sensitivity import (
     with_gravity,
 )
 from .common import as_nonnegative, as_positive, as_vector3, read_yaml_mapping, validate_model
+from .layout_file import as_model_name
 
 __all__ = ["SensitivitySpec", "ExcitationSpec", "SinusoidSpec", "load_sensitivity_section",
-           "sensitivity_from_mapping"]
+           "load_sensitivity_file", "sensitivity_from_mapping"]
 
 
 class SinusoidSpec(BaseModel):
@@ -228,22 +229,46 @@ def sum_rows(arrays):
     return np.concatenate([np.asarray(a) for a in arrays], axis=0)
 
 
-def sensitivity_from_mapping(section: Any, *, file: str | None = None) -> SensitivitySpec:
-    """Validate a ``sensitivity:`` mapping; :class:`InputError` naming ``sensitivity.<key path>``."""
+def sensitivity_from_mapping(section: Any, *, file: str | None = None,
+                             default_model: str | None = None) -> SensitivitySpec:
+    """Validate a ``sensitivity:`` mapping; :class:`InputError` naming ``sensitivity.<key path>``.
+
+    ``default_model``: the decoding model when the section names none (else ``"9"``, the paper's). Without
+    it, ``"model" in spec.model_fields_set`` tells whether the section named its model.
+    """
     if section is None:
         section = {}
+    if default_model is not None and isinstance(section, dict) and "model" not in section:
+        section = {**section, "model": default_model}
     try:  # validated without the prefix (so unknown-key messages list the allowed keys), then prefixed
-        return validate_model(SensitivitySpec, section, file=file)
+        spec = validate_model(SensitivitySpec, section, file=file)
     except InputError as err:
         key = "sensitivity" if err.key in (None, "(top level)") else "sensitivity" + (
             "" if err.key.startswith("[") else ".") + err.key
         raise InputError(err.message, file=err.file, key=key) from None
+    return spec
 
 
 def load_sensitivity_section(path: str | Path) -> SensitivitySpec:
-    """Read only the ``sensitivity:`` section of a problem YAML file."""
+    """Read only the ``sensitivity:`` section of a problem YAML file (model default: ``"9"``)."""
+    return load_sensitivity_file(path)[0]
+
+
+def load_sensitivity_file(path: str | Path) -> tuple[SensitivitySpec, str | None]:
+    """The ``sensitivity:`` section of a problem YAML file and the file's top-level ``model`` (if given).
+
+    The section's ``model`` is its own when it names one (``"model" in spec.model_fields_set``), else ``"9"``;
+    the caller chooses between that default, the layout's design model and the problem's model.
+    """
     data = read_yaml_mapping(path, what="problem")
     if "sensitivity" not in data:
         raise InputError("no sensitivity section (expected a mapping 'sensitivity:' with the error model and "
                          "the excitation)", file=str(path), key="sensitivity")
-    return sensitivity_from_mapping(data["sensitivity"], file=str(path))
+    spec = sensitivity_from_mapping(data["sensitivity"], file=str(path))
+    problem_model = None
+    if "model" in data:
+        try:
+            problem_model = as_model_name(data["model"])
+        except ValueError as exc:
+            raise InputError(str(exc), file=str(path), key="model") from None
+    return spec, problem_model

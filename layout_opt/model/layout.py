@@ -12,7 +12,18 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Layout"]
+__all__ = ["Layout", "LayoutError", "MAX_LEVER_RATIO"]
+
+MAX_LEVER_RATIO = 1e6  # max_i |r_i| / a above this: positions and size are not in the same unit
+
+
+class LayoutError(ValueError):
+    """An invalid layout; ``index`` (the sensor) and ``field`` ("position" | "axis" | "size") when known."""
+
+    def __init__(self, message: str, *, index: int | None = None, field: str | None = None):
+        super().__init__(message)
+        self.index = index
+        self.field = field
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,15 +63,27 @@ class Layout:
             raise ValueError(f"axes must have the shape of positions {pos.shape}, got {ax.shape}")
         if pos.shape[0] == 0:
             raise ValueError("a layout needs at least one accelerometer")
-        if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(ax))):
-            raise ValueError("positions and axes must be finite")
+        bad = ~(np.all(np.isfinite(pos), axis=1) & np.all(np.isfinite(ax), axis=1))
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise LayoutError(f"positions and axes must be finite (accelerometer {i})", index=i,
+                              field="position" if not np.all(np.isfinite(pos[i])) else "axis")
         size = float(self.size)
         if not (np.isfinite(size) and size > 0):
-            raise ValueError(f"size must be a positive length in metres, got {self.size!r}")
-        norms = np.linalg.norm(ax, axis=1)
-        if np.any(norms == 0):
-            raise ValueError(f"axis {int(np.argmin(norms))} is the zero vector")
-        ax = ax / norms[:, None]
+            raise LayoutError(f"size must be a positive length in metres, got {self.size!r}", field="size")
+        # |u| without overflow or underflow: divide by max_j |u_j| first ([1e308, 1e308, 0] has |u| = inf)
+        scale = np.max(np.abs(ax), axis=1)
+        if np.any(scale == 0):
+            i = int(np.argmin(scale))
+            raise LayoutError(f"axis {i} is the zero vector", index=i, field="axis")
+        ax = ax / scale[:, None]
+        ax = ax / np.linalg.norm(ax, axis=1)[:, None]
+        # the lever-arm columns (r x u) / a and their squares must stay finite: |r| / a <= MAX_LEVER_RATIO
+        lever = _norms(pos) / size
+        if np.max(lever) > MAX_LEVER_RATIO:
+            i = int(np.argmax(lever))
+            raise LayoutError(f"lever arm |r| / a = {lever[i]:.3g} exceeds {MAX_LEVER_RATIO:g} at accelerometer "
+                              f"{i}: positions and size must both be in metres", index=i, field="position")
         names = tuple(self.names) if self.names else tuple(f"A{i + 1}" for i in range(pos.shape[0]))
         if len(names) != pos.shape[0]:
             raise ValueError(f"{len(names)} names for {pos.shape[0]} accelerometers")
@@ -83,7 +106,7 @@ class Layout:
     @property
     def bounding_radius(self) -> float:
         """Largest lever arm max_i |r_i| [m]."""
-        return float(np.max(np.linalg.norm(self.positions, axis=1)))
+        return float(np.max(_norms(self.positions)))
 
     def replace(self, **changes: Any) -> Layout:
         """Return a copy with some fields changed (validated again)."""
@@ -122,6 +145,13 @@ class Layout:
             for nm, p, u in zip(self.names, self.positions, self.axes, strict=True)
         ]
         return out
+
+
+def _norms(v: np.ndarray) -> np.ndarray:
+    """Row norms |v_i| without overflow or underflow of the squares (scaled by max_j |v_ij| first)."""
+    m = np.max(np.abs(v), axis=1)
+    safe = np.where(m > 0, m, 1.0)
+    return m * np.linalg.norm(v / safe[:, None], axis=1)
 
 
 def _clean(x: float) -> float:
