@@ -80,7 +80,8 @@ BAD = [
     ("dup", "name: x\nsize: 1\naccelerometers:\n" + ONE + ONE,
      "accelerometers[1].name: duplicate name 'A1' (also accelerometers[0])"),
     ("unknown", "name: x\nsize: 1\ncolour: red\naccelerometers:\n" + ONE,
-     "colour: unknown key (allowed: name, size, accelerometers, description, source, status, units, design_model, meta)"),
+     "colour: unknown key (allowed: name, size, accelerometers, description, source, status, units, design_model, "
+     "meta)"),
     ("unkacc", "name: x\nsize: 1\naccelerometers:\n  - {name: A1, position: [0, 0, 0], axis: [0, 0, 1], gain: 2}\n",
      "accelerometers[0].gain: unknown key (allowed: name, position, axis)"),
     ("badname", "name: a b/c\nsize: 1\naccelerometers:\n" + ONE,

@@ -90,8 +90,7 @@ def run(args: argparse.Namespace) -> int:
     if bar.enabled and result.partial:
         sys.stderr.write("\n")
     if result.best_layout is not None:  # the layout file records the model it was designed for
-        lay = result.best_layout
-        result = dataclasses.replace(result, best_layout=lay.replace(meta={**lay.meta, "design_model": problem.model}))
+        result = dataclasses.replace(result, best_layout=result.best_layout.with_meta(design_model=problem.model))
     data = result_dict(result, references=references)
     out = Path(args.out) if args.out else Path("results") / problem.name
     _write(out, result, data)

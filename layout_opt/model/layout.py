@@ -6,6 +6,7 @@ validated at construction; axes are normalised to unit length.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
@@ -71,13 +72,11 @@ class Layout:
         size = float(self.size)
         if not (np.isfinite(size) and size > 0):
             raise LayoutError(f"size must be a positive length in metres, got {self.size!r}", field="size")
-        # |u| without overflow or underflow: divide by max_j |u_j| first ([1e308, 1e308, 0] has |u| = inf)
         scale = np.max(np.abs(ax), axis=1)
         if np.any(scale == 0):
             i = int(np.argmin(scale))
             raise LayoutError(f"axis {i} is the zero vector", index=i, field="axis")
-        ax = ax / scale[:, None]
-        ax = ax / np.linalg.norm(ax, axis=1)[:, None]
+        ax = _unit_rows(ax)
         # the lever-arm columns (r x u) / a and their squares must stay finite: |r| / a <= MAX_LEVER_RATIO
         lever = _norms(pos) / size
         if np.max(lever) > MAX_LEVER_RATIO:
@@ -121,6 +120,13 @@ class Layout:
         fields.update(changes)
         return Layout(**fields)
 
+    def with_meta(self, **changes: Any) -> Layout:
+        """A copy with metadata keys added or changed; the geometry is kept bit for bit (not validated or
+        normalised again, unlike :meth:`replace`)."""
+        new = copy.copy(self)
+        object.__setattr__(new, "meta", MappingProxyType({**self.meta, **changes}))
+        return new
+
     def transformed(self, rotation: np.ndarray) -> Layout:
         """The layout with positions and axes both mapped by the 3x3 orthogonal matrix ``rotation``."""
         q = np.asarray(rotation, dtype=float)
@@ -148,10 +154,29 @@ class Layout:
 
 
 def _norms(v: np.ndarray) -> np.ndarray:
-    """Row norms |v_i| without overflow or underflow of the squares (scaled by max_j |v_ij| first)."""
+    """Row norms |v_i| without overflow or underflow of the squares: rows whose plain norm overflows or
+    lies below 1e-150 are divided by max_j |v_ij| first ([1e308, 1e308, 0] has the plain norm inf); the
+    others keep the plain ``np.linalg.norm`` (bit for bit)."""
+    with np.errstate(over="ignore", under="ignore"):
+        norms = np.linalg.norm(v, axis=1)
     m = np.max(np.abs(v), axis=1)
-    safe = np.where(m > 0, m, 1.0)
-    return m * np.linalg.norm(v / safe[:, None], axis=1)
+    redo = (~np.isfinite(norms) | (norms < 1e-150)) & (m > 0)
+    if np.any(redo):
+        norms[redo] = m[redo] * np.linalg.norm(v[redo] / m[redo, None], axis=1)
+    return norms
+
+
+def _unit_rows(v: np.ndarray) -> np.ndarray:
+    """v_i / |v_i| (no zero rows); rows whose plain norm overflows or underflows are divided by max_j |v_ij|
+    first, the others are ``v / np.linalg.norm(v)`` bit for bit."""
+    with np.errstate(over="ignore", under="ignore"):
+        norms = np.linalg.norm(v, axis=1)
+    redo = ~np.isfinite(norms) | (norms < 1e-150)
+    out = v / np.where(redo, 1.0, norms)[:, None]
+    if np.any(redo):
+        w = v[redo] / np.max(np.abs(v[redo]), axis=1)[:, None]
+        out[redo] = w / np.linalg.norm(w, axis=1)[:, None]
+    return out
 
 
 def _clean(x: float) -> float:

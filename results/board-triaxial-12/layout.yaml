@@ -8,6 +8,7 @@ units:
 - [A4, A5, A6]
 - [A7, A8, A9]
 - [A10, A11, A12]
+design_model: '6'
 accelerometers:
 - {name: A1, position: [0.04, 0.025, 0.0], axis: [1.0, 0.0, 0.0]}
 - {name: A2, position: [0.04, 0.025, 0.0], axis: [0.0, 1.0, 0.0]}

@@ -3,6 +3,7 @@ description: best of 4 starts of layout-opt optimize (ipopt, seed 0)
 source: layout-opt optimize, problem cube-single-12
 status: optimised
 size: 0.02
+design_model: '6'
 accelerometers:
 - {name: A1, position: [0.02, -0.02, 0.02], axis: [0.260867436428512, 0.800479338314961, 0.539611906412431]}
 - {name: A2, position: [0.02, -0.02, -0.02], axis: [0.223169787092054, -0.568596284480899, 0.791766071137052]}

@@ -3,6 +3,7 @@ description: best of 4 starts of layout-opt optimize (ipopt, seed 0)
 source: layout-opt optimize, problem cylinder-single-12
 status: optimised
 size: 0.03
+design_model: '6'
 accelerometers:
 - {name: A1, position: [0.0126594962891087, 0.0271981093774189, 0.03], axis: [0.411664865583725, -0.191611474382126,
     0.89096413021459]}

@@ -10,6 +10,7 @@ units:
 - [A7, A8]
 - [A9, A10]
 - [A11, A12]
+design_model: '9'
 accelerometers:
 - {name: A1, position: [0.0, 0.0, 0.035], axis: [-1.0, 0.0, 0.0]}
 - {name: A2, position: [0.0, 0.0, 0.035], axis: [0.0, -1.0, 0.0]}

@@ -3,6 +3,7 @@ description: best of 4 starts of layout-opt optimize (ipopt, seed 0)
 source: layout-opt optimize, problem sphere-constrained-10
 status: optimised
 size: 0.035
+design_model: '6'
 accelerometers:
 - {name: A1, position: [-0.0144491182996628, 0.00735353954207633, 0.0310185176397176], axis: [0.187734775213106,
     -0.932507913871875, 0.308520088068846]}
