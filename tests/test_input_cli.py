@@ -3,15 +3,21 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from layout_opt.cli.main import main
-from layout_opt.config.common import available_cores
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def _cores() -> int:
+    """The CPU cores this process may use (what the commands cap --workers at)."""
+    return len(os.sched_getaffinity(0))
+
 PAPER = ROOT / "problems" / "layouts" / "paper-spherical-12.yaml"
 MODEL6 = (ROOT / "problems" / "paper-sphere-dual-12-model6.yaml").read_text().replace(
     "references: [layouts/paper-spherical-12.yaml]", "references: []")
@@ -38,10 +44,10 @@ def _layout(tmp_path: Path, name: str, positions, axes, size: float, units: int 
 # -- item 8: verify reports degenerate layouts on the mount, in text and JSON --------------------------
 
 def _equator_parallel(tmp_path):
-    """Twelve points on the equator of the 35 mm sphere, every axis along z (tangent there): all parallel."""
-    ang = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+    """Six points on the equator of the 35 mm sphere, every axis along z (tangent there): all parallel."""
+    ang = np.linspace(0, 2 * np.pi, 6, endpoint=False)
     pos = 0.035 * np.c_[np.cos(ang), np.sin(ang), 0 * ang]
-    return _layout(tmp_path, "parallel-12", pos, [[0, 0, 1]] * 12, 0.035)
+    return _layout(tmp_path, "parallel-6", pos, [[0, 0, 1]] * 6, 0.035)
 
 
 def _triads_at_one_point(tmp_path):
@@ -49,7 +55,7 @@ def _triads_at_one_point(tmp_path):
     return _layout(tmp_path, "one-point-triads", [[0, 0, 0.035]] * 12, np.vstack([np.eye(3)] * 4), 0.035, units=3)
 
 
-@pytest.mark.parametrize("make, problem", [(_equator_parallel, "verify/single-tangent-12.yaml"),
+@pytest.mark.parametrize("make, problem", [(_equator_parallel, "verify/single-tangent-6.yaml"),
                                            (_triads_at_one_point, "triaxial-12.yaml")],
                          ids=["parallel-axes", "triads-at-one-point"])
 def test_verify_reports_degenerate_layouts_in_text_and_json(tmp_path, capsys, make, problem):
@@ -99,7 +105,7 @@ def test_rtol_in_range_is_accepted(capsys):
 
 
 def test_workers_beyond_the_cores_are_refused(tmp_path, capsys):
-    cores = available_cores()
+    cores = _cores()
     many = cores + 1
     f = _write(tmp_path, MODEL6, "p.yaml")
     assert main(["optimize", str(f), "--out", str(tmp_path / "out"), "--workers", str(many)]) == 2

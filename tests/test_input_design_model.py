@@ -3,17 +3,23 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import pytest
 import yaml
 
 from layout_opt.cli.main import main
-from layout_opt.config.common import available_cores
 from layout_opt.config.layout_file import load_layout
 from layout_opt.config.problem import load_problem
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def _cores() -> int:
+    """The CPU cores this process may use (what the commands cap --workers at)."""
+    return len(os.sched_getaffinity(0))
+
 PAPER = ROOT / "problems" / "layouts" / "paper-spherical-12.yaml"
 MODEL6 = (ROOT / "problems" / "paper-sphere-dual-12-model6.yaml").read_text().replace(
     "references: [layouts/paper-spherical-12.yaml]", "references: []")
@@ -35,7 +41,7 @@ def optimized(tmp_path_factory):
     prob.write_text(MODEL6)
     out = tmp / "out"
     rc = main(["optimize", str(prob), "--out", str(out), "--starts", "1", "--quiet", "--json",
-               "--workers", str(available_cores() + 1), "--force-workers"])
+               "--workers", str(_cores() + 1), "--force-workers"])
     return rc, out
 
 
@@ -48,7 +54,7 @@ def test_optimize_records_the_design_model(optimized, capsys):
     assert load_layout(out / "layout.yaml").meta["design_model"] == "6"
     result = json.loads((out / "result.json").read_text())
     assert result["best"]["layout"]["design_model"] == "6"
-    assert result["solver"]["workers"] == available_cores() + 1  # --force-workers let it through
+    assert result["solver"]["workers"] == _cores() + 1  # --force-workers let it through
 
 
 def test_redundancy_of_an_optimized_layout_defaults_to_its_design_model(optimized, capsys):
@@ -157,3 +163,13 @@ def test_integer_design_model_is_accepted(tmp_path):
     f = tmp_path / "l.yaml"
     f.write_text(PAPER.read_text().replace("status: documented\n", "status: documented\ndesign_model: 12\n"))
     assert load_layout(f).meta["design_model"] == "12"
+
+
+def test_committed_optimize_layouts_load_and_record_their_problems_model():
+    """results/<name>/layout.yaml (written by `layout-opt optimize problems/<name>.yaml`) loads - sites-housing-8
+    could not, its `sites:` metadata was a top-level key - and records the problem's model."""
+    found = sorted(ROOT.glob("results/*/layout.yaml"))
+    assert len(found) >= 9
+    for f in found:
+        problem, _ = load_problem(ROOT / "problems" / f"{f.parent.name}.yaml")
+        assert load_layout(f).meta["design_model"] == problem.model, f

@@ -13,7 +13,6 @@ import pytest
 
 from layout_opt.cli.main import main
 from layout_opt.model import Layout
-from layout_opt.model.layout import LayoutError
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "problems" / "layouts" / "paper-spherical-12.yaml"
@@ -53,7 +52,7 @@ def test_huge_and_subnormal_axes_are_normalised_without_overflow(tmp_path, capsy
 def test_layout_normalises_huge_axes_directly():
     lay = Layout(name="x", size=1.0, positions=[[1, 0, 0]], axes=[[1e308, 1e308, 0]])
     np.testing.assert_allclose(lay.axes, [[2**-0.5, 2**-0.5, 0]])
-    with pytest.raises(LayoutError, match="axis 0 is the zero vector"):
+    with pytest.raises(ValueError, match="axis 0 is the zero vector"):
         Layout(name="x", size=1.0, positions=[[1, 0, 0]], axes=[[0, 0, 0]])
 
 

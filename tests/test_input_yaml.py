@@ -7,6 +7,7 @@ machine.
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -16,7 +17,6 @@ import pytest
 
 from layout_opt.cli.main import main
 from layout_opt.config.common import read_yaml_mapping
-from layout_opt.errors import short_repr
 
 ROOT = Path(__file__).resolve().parents[1]
 LAYOUT = (ROOT / "problems" / "layouts" / "paper-spherical-12.yaml").read_text()
@@ -48,51 +48,65 @@ def _limited():
     resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
 
 
-def _run(argv: list[str], timeout: float) -> subprocess.CompletedProcess:
+_SCRIPT = """
+import contextlib, io, json, sys
+from layout_opt.cli.main import main
+out = {}
+for name, argv in json.loads(sys.argv[1]).items():
+    o, e = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(o), contextlib.redirect_stderr(e):
+        rc = main(argv)
+    out[name] = [rc, o.getvalue(), e.getvalue()]
+print(json.dumps(out))
+"""
+
+
+@pytest.fixture(scope="module")
+def limited(tmp_path_factory):
+    """The hostile files where memory or recursion is at stake, each through the real CLI (``main``), all in
+    one subprocess with at most 2 GB of address space and a time-out: {case: (exit code, stdout, stderr)}."""
+    tmp = tmp_path_factory.mktemp("hostile")
+    cases, files = {}, {}
+    files["bomb-layout"] = tmp / "bomb.yaml"
+    files["bomb-layout"].write_text(_bomb_anchors() + _with(LAYOUT, "size", "*i"))
+    cases["bomb-layout"] = ["evaluate", str(files["bomb-layout"])]
+    for key in ("name", "n", "size", "objective"):
+        f = files[f"bomb-{key}"] = tmp / f"bomb-{key}.yaml"
+        f.write_text(_bomb_anchors() + _with(PROBLEM, key, "*i"))
+        cases[f"bomb-{key}"] = ["optimize", str(f), "--out", str(tmp / "out")]
+    files["deep"] = tmp / "deep.yaml"
+    files["deep"].write_text(LAYOUT.replace("size: 0.035", "size: " + "[" * 5000 + "]" * 5000))
+    cases["deep"] = ["evaluate", str(files["deep"])]
+    cases["dev-zero"] = ["evaluate", "/dev/zero"]
     env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg", "OPENBLAS_NUM_THREADS": "1",
            "OMP_NUM_THREADS": "1"}
-    return subprocess.run([sys.executable, *argv], capture_output=True, text=True, timeout=timeout,
-                          preexec_fn=_limited, env=env, cwd=ROOT)
-
-
-def _cli(*args: str, timeout: float = 60) -> subprocess.CompletedProcess:
-    """The real CLI in a subprocess with at most 2 GB of address space and a time-out."""
-    return _run(["-m", "layout_opt", *args], timeout)
-
-
-def _py(script: str, timeout: float = 60) -> subprocess.CompletedProcess:
-    return _run(["-c", script], timeout)
+    res = subprocess.run([sys.executable, "-c", _SCRIPT, json.dumps(cases)], capture_output=True, text=True,
+                         timeout=120, preexec_fn=_limited, env=env, cwd=ROOT)
+    assert res.returncode == 0, res.stderr[-2000:]
+    runs = {k: tuple(v) for k, v in json.loads(res.stdout).items()}
+    return runs, files, tmp
 
 
 # -- item 2: the alias bomb -----------------------------------------------------------------------
 
-def test_alias_bomb_in_a_layout_file_is_refused_at_load_time(tmp_path):
-    f = tmp_path / "bomb.yaml"
-    f.write_text(_bomb_anchors() + _with(LAYOUT, "size", "*i"))
-    assert len(f.read_bytes()) < 2500
-    res = _cli("evaluate", str(f))
-    assert (res.returncode, res.stdout) == (2, "")
-    assert res.stderr == (f"layout-opt: error: {f}: refused: aliases stand for more than 10000 values (the budget "
-                          "of anchors and aliases; an alias bomb?) at line 5, column 8\n")
+BOMB = ("refused: aliases stand for more than 10000 values (the budget of anchors and aliases; an alias bomb?) "
+        "at line 5, column 8")
 
 
-def test_alias_bomb_in_a_problem_file_is_refused_whatever_the_key(tmp_path):
-    """The keys of the issue's report, one CLI run each inside one limited subprocess. The refusal happens
-    while composing the anchors (line 5: the fourth level already stands for more than 10000 values), before
-    any value is built, validated or quoted - the old code blew up quoting the value in the message."""
-    files = []
-    for key in ("name", "n", "size", "objective"):
-        f = tmp_path / f"bomb-{key}.yaml"
-        f.write_text(_bomb_anchors() + _with(PROBLEM, key, "*i"))
-        files.append(str(f))
-    script = ("import sys; from layout_opt.cli.main import main; "
-              f"print([main(['optimize', f, '--out', {str(tmp_path / 'out')!r}]) for f in {files!r}])")
-    res = _py(script)
-    assert res.stdout == "[2, 2, 2, 2]\n"
-    assert res.stderr.splitlines() == [
-        f"layout-opt: error: {f}: refused: aliases stand for more than 10000 values (the budget of anchors and "
-        "aliases; an alias bomb?) at line 5, column 8" for f in files]
-    assert not (tmp_path / "out").exists()
+def test_alias_bomb_in_a_layout_file_is_refused_at_load_time(limited):
+    runs, files, _ = limited
+    assert len(files["bomb-layout"].read_bytes()) < 2500
+    assert runs["bomb-layout"] == (2, "", f"layout-opt: error: {files['bomb-layout']}: {BOMB}\n")
+
+
+@pytest.mark.parametrize("key", ["name", "n", "size", "objective"])
+def test_alias_bomb_in_a_problem_file_is_refused_whatever_the_key(limited, key):
+    """The keys of the issue's report. The refusal happens while composing the anchors (line 5: the fourth
+    level already stands for more than 10000 values), before any value is built, validated or quoted - the
+    old code blew up quoting the value in the error message."""
+    runs, files, tmp = limited
+    assert runs[f"bomb-{key}"] == (2, "", f"layout-opt: error: {files[f'bomb-{key}']}: {BOMB}\n")
+    assert not (tmp / "out").exists()
 
 
 def test_small_anchors_and_aliases_still_work(tmp_path, capsys):
@@ -115,6 +129,8 @@ def test_a_self_referencing_alias_is_refused(tmp_path, capsys):
 
 def test_error_messages_quote_a_capped_repr():
     """The repr of a value standing for 9^9 strings is bounded (it shares its lists, as YAML aliases do)."""
+    from layout_opt.errors import short_repr
+
     level = ["lol"] * 9
     for _ in range(8):
         level = [level] * 9
@@ -128,12 +144,10 @@ def test_error_messages_quote_a_capped_repr():
 
 # -- item 6: nesting, huge integers, endless files, long names ------------------------------------
 
-def test_deeply_nested_yaml_is_one_line_not_a_recursion_error(tmp_path):
-    f = tmp_path / "deep.yaml"
-    f.write_text(LAYOUT.replace("size: 0.035", "size: " + "[" * 5000 + "]" * 5000))
-    res = _cli("evaluate", str(f))
-    assert (res.returncode, res.stdout) == (2, "")
-    assert res.stderr == f"layout-opt: error: {f}: refused: nested deeper than 64 levels at line 6, column 70\n"
+def test_deeply_nested_yaml_is_one_line_not_a_recursion_error(limited):
+    runs, files, _ = limited
+    assert runs["deep"] == (2, "", f"layout-opt: error: {files['deep']}: refused: nested deeper than 64 levels at "
+                                   "line 6, column 70\n")
 
 
 def test_400_digit_integer_is_one_line(tmp_path, capsys):
@@ -162,10 +176,10 @@ def test_400_digit_counts_in_a_problem_are_one_line(tmp_path, capsys):
         "got 100000000000000000000...000000 (401 digits)\n")
 
 
-def test_dev_zero_as_input_is_refused_after_10_mb():
-    res = _cli("evaluate", "/dev/zero", timeout=60)
-    assert (res.returncode, res.stdout) == (2, "")
-    assert res.stderr == "layout-opt: error: /dev/zero: larger than 10 MB, not read (a layout file is a few kB)\n"
+def test_dev_zero_as_input_is_refused_after_10_mb(limited):
+    runs, _, _ = limited
+    assert runs["dev-zero"] == (2, "", "layout-opt: error: /dev/zero: larger than 10 MB, not read (a layout file is "
+                                       "a few kB)\n")
 
 
 def test_300_character_name_is_refused(tmp_path, capsys):
@@ -202,8 +216,8 @@ def test_duplicate_keys_are_an_error_naming_key_and_line(tmp_path, capsys, text,
                                        f"{first}) at line {line}, column {col}\n")
 
 
-@pytest.mark.parametrize("written, value", [("35e-3", 0.035), ("3.5E-2", 0.035), ("35.0e-3", 0.035),
-                                            ("+0.35e-1", 0.035)])
+@pytest.mark.parametrize("written, value", [("35e-3", 0.035), ("35E-3", 0.035), ("0.00035e2", 0.035),
+                                            ("+3.5e-2", 0.035)])  # the last one: a float in YAML 1.1 too
 def test_floats_without_dot_or_exponent_sign_are_numbers(tmp_path, capsys, written, value):
     f = tmp_path / "l.yaml"
     f.write_text(_with(LAYOUT, "size", written))

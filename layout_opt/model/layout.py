@@ -139,9 +139,14 @@ class Layout:
             if key in self.meta:
                 out[key] = self.meta[key]
         out["size"] = self.size
+        extra: dict[str, Any] = {}  # metadata that is not a layout-file key goes under meta: (a readable file)
         for key, value in self.meta.items():
-            if key not in out and key not in ("description", "source", "status"):
+            if key in ("units", "design_model", "meta"):
                 out[key] = value
+            elif key not in ("description", "source", "status"):
+                extra[key] = value
+        if extra:
+            out["meta"] = {**dict(self.meta.get("meta") or {}), **extra}
         out["accelerometers"] = [
             {
                 "name": nm,

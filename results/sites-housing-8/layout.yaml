@@ -2,8 +2,9 @@ name: sites-housing-8
 source: exact enumeration over the candidate sites
 status: optimised
 size: 0.03
-sites: [0, 1, 2, 3, 4, 5, 6, 7]
 design_model: '6'
+meta:
+  sites: [0, 1, 2, 3, 4, 5, 6, 7]
 accelerometers:
 - {name: A1, position: [0.03, 0.02, 0.015], axis: [1.0, 0.0, 0.0]}
 - {name: A2, position: [0.03, 0.02, -0.015], axis: [0.0, 0.0, 1.0]}
