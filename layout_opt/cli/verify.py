@@ -71,7 +71,11 @@ def run(args: argparse.Namespace) -> int:
     choice = choose_model(layout, given=((problem.model if "model" in raw else None, "the problem's model"),),
                           default=problem.model, default_why="the model of a problem file without model:")
     if choice["model"] != problem.model:
-        problem, _ = problem_from_mapping({**raw, "model": choice["model"]}, file=args.problem)
+        try:
+            problem, _ = problem_from_mapping({**raw, "model": choice["model"]}, file=args.problem)
+        except InputError as err:
+            raise InputError(f"{err.message} (model {choice['model']} is the design_model of {args.layout}; "
+                             "give model: in the problem file to check another)", file=err.file, key=err.key) from None
     v = verify(problem, layout, tol=tol)
     data = verification_dict(v)
     data["model_choice"] = choice
