@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import sys
 from pathlib import Path
 
+from ..config.common import check_workers
 from ..config.layout_file import load_layout
 from ..config.problem import load_problem_file
 from ..errors import InputError
@@ -26,7 +28,9 @@ def configure(p: argparse.ArgumentParser) -> None:
                         "(its other files are kept)")
     p.add_argument("--starts", type=int, metavar="K", help="number of random starts (overrides the file)")
     p.add_argument("--seed", type=int, metavar="S", help="run seed (overrides the file)")
-    p.add_argument("--workers", type=int, metavar="W", help="worker processes (overrides the file)")
+    p.add_argument("--workers", type=int, metavar="W",
+                   help="worker processes (overrides the file); at most the CPU cores unless --force-workers")
+    p.add_argument("--force-workers", action="store_true", help="allow more workers than CPU cores")
     p.add_argument("--solver", metavar="NAME", help="solver (overrides the file), e.g. ipopt, nlopt:LD_SLSQP")
     p.add_argument("--reference", action="append", default=[], metavar="LAYOUT",
                    help="also evaluate this layout file as a start point (stationarity); repeatable")
@@ -68,6 +72,8 @@ def run(args: argparse.Namespace) -> int:
     starts = args.starts or solver.starts
     seed = solver.seed if args.seed is None else args.seed
     workers = args.workers or solver.workers
+    check_workers(workers, force=args.force_workers, source="--workers" if args.workers else "solver.workers",
+                  file=None if args.workers else args.problem)
     try:
         from ..optimize import check_options
 
@@ -90,6 +96,8 @@ def run(args: argparse.Namespace) -> int:
                       progress=bar)
     if bar.enabled and result.partial:
         sys.stderr.write("\n")
+    if result.best_layout is not None:  # the layout file records the model it was designed for
+        result = dataclasses.replace(result, best_layout=result.best_layout.with_meta(design_model=problem.model))
     data = result_dict(result, references=references)
     written = partial_path(out) if result.partial else out  # a partial result never replaces a complete one
     _write(written, result, data, force=args.force)

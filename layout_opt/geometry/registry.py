@@ -476,6 +476,7 @@ class Cube(Mount):
 
     size: float
     name: ClassVar[str] = "cube"
+    keys: ClassVar[tuple[str, ...]] = ("max_per_face",)
     phrase: ClassVar[str] = "the cube of half-side a"
     bound_meaning: ClassVar[str] = "in-face coordinates at +-1: units on the cube's edges and corners"
 

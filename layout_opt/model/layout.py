@@ -6,13 +6,25 @@ validated at construction; axes are normalised to unit length.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
-__all__ = ["Layout"]
+__all__ = ["Layout", "LayoutError", "MAX_LEVER_RATIO"]
+
+MAX_LEVER_RATIO = 1e6  # max_i |r_i| / a above this: positions and size are not in the same unit
+
+
+class LayoutError(ValueError):
+    """An invalid layout; ``index`` (the sensor) and ``field`` ("position" | "axis" | "size") when known."""
+
+    def __init__(self, message: str, *, index: int | None = None, field: str | None = None):
+        super().__init__(message)
+        self.index = index
+        self.field = field
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,15 +64,25 @@ class Layout:
             raise ValueError(f"axes must have the shape of positions {pos.shape}, got {ax.shape}")
         if pos.shape[0] == 0:
             raise ValueError("a layout needs at least one accelerometer")
-        if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(ax))):
-            raise ValueError("positions and axes must be finite")
+        bad = ~(np.all(np.isfinite(pos), axis=1) & np.all(np.isfinite(ax), axis=1))
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise LayoutError(f"positions and axes must be finite (accelerometer {i})", index=i,
+                              field="position" if not np.all(np.isfinite(pos[i])) else "axis")
         size = float(self.size)
         if not (np.isfinite(size) and size > 0):
-            raise ValueError(f"size must be a positive length in metres, got {self.size!r}")
-        norms = np.linalg.norm(ax, axis=1)
-        if np.any(norms == 0):
-            raise ValueError(f"axis {int(np.argmin(norms))} is the zero vector")
-        ax = ax / norms[:, None]
+            raise LayoutError(f"size must be a positive length in metres, got {self.size!r}", field="size")
+        scale = np.max(np.abs(ax), axis=1)
+        if np.any(scale == 0):
+            i = int(np.argmin(scale))
+            raise LayoutError(f"axis {i} is the zero vector", index=i, field="axis")
+        ax = _unit_rows(ax)
+        # the lever-arm columns (r x u) / a and their squares must stay finite: |r| / a <= MAX_LEVER_RATIO
+        lever = _norms(pos) / size
+        if np.max(lever) > MAX_LEVER_RATIO:
+            i = int(np.argmax(lever))
+            raise LayoutError(f"lever arm |r| / a = {lever[i]:.3g} exceeds {MAX_LEVER_RATIO:g} at accelerometer "
+                              f"{i}: positions and size must both be in metres", index=i, field="position")
         names = tuple(self.names) if self.names else tuple(f"A{i + 1}" for i in range(pos.shape[0]))
         if len(names) != pos.shape[0]:
             raise ValueError(f"{len(names)} names for {pos.shape[0]} accelerometers")
@@ -83,7 +105,7 @@ class Layout:
     @property
     def bounding_radius(self) -> float:
         """Largest lever arm max_i |r_i| [m]."""
-        return float(np.max(np.linalg.norm(self.positions, axis=1)))
+        return float(np.max(_norms(self.positions)))
 
     def replace(self, **changes: Any) -> Layout:
         """Return a copy with some fields changed (validated again)."""
@@ -98,6 +120,13 @@ class Layout:
         fields.update(changes)
         return Layout(**fields)
 
+    def with_meta(self, **changes: Any) -> Layout:
+        """A copy with metadata keys added or changed; the geometry is kept bit for bit (not validated or
+        normalised again, unlike :meth:`replace`)."""
+        new = copy.copy(self)
+        object.__setattr__(new, "meta", MappingProxyType({**self.meta, **changes}))
+        return new
+
     def transformed(self, rotation: np.ndarray) -> Layout:
         """The layout with positions and axes both mapped by the 3x3 orthogonal matrix ``rotation``."""
         q = np.asarray(rotation, dtype=float)
@@ -110,9 +139,14 @@ class Layout:
             if key in self.meta:
                 out[key] = self.meta[key]
         out["size"] = self.size
+        extra: dict[str, Any] = {}  # metadata that is not a layout-file key goes under meta: (a readable file)
         for key, value in self.meta.items():
-            if key not in out and key not in ("description", "source", "status"):
+            if key in ("units", "design_model", "meta"):
                 out[key] = value
+            elif key not in ("description", "source", "status"):
+                extra[key] = value
+        if extra:
+            out["meta"] = {**dict(self.meta.get("meta") or {}), **extra}
         out["accelerometers"] = [
             {
                 "name": nm,
@@ -122,6 +156,32 @@ class Layout:
             for nm, p, u in zip(self.names, self.positions, self.axes, strict=True)
         ]
         return out
+
+
+def _norms(v: np.ndarray) -> np.ndarray:
+    """Row norms |v_i| without overflow or underflow of the squares: rows whose plain norm overflows or
+    lies below 1e-150 are divided by max_j |v_ij| first ([1e308, 1e308, 0] has the plain norm inf); the
+    others keep the plain ``np.linalg.norm`` (bit for bit)."""
+    with np.errstate(over="ignore", under="ignore"):
+        norms = np.linalg.norm(v, axis=1)
+    m = np.max(np.abs(v), axis=1)
+    redo = (~np.isfinite(norms) | (norms < 1e-150)) & (m > 0)
+    if np.any(redo):
+        norms[redo] = m[redo] * np.linalg.norm(v[redo] / m[redo, None], axis=1)
+    return norms
+
+
+def _unit_rows(v: np.ndarray) -> np.ndarray:
+    """v_i / |v_i| (no zero rows); rows whose plain norm overflows or underflows are divided by max_j |v_ij|
+    first, the others are ``v / np.linalg.norm(v)`` bit for bit."""
+    with np.errstate(over="ignore", under="ignore"):
+        norms = np.linalg.norm(v, axis=1)
+    redo = ~np.isfinite(norms) | (norms < 1e-150)
+    out = v / np.where(redo, 1.0, norms)[:, None]
+    if np.any(redo):
+        w = v[redo] / np.max(np.abs(v[redo]), axis=1)[:, None]
+        out[redo] = w / np.linalg.norm(w, axis=1)[:, None]
+    return out
 
 
 def _clean(x: float) -> float:
