@@ -151,5 +151,8 @@ def layout_from_mapping(data: Any, *, file: str | None = None) -> Layout:
 
 def load_layout(path: str | Path) -> Layout:
     """Load and validate a layout file; :class:`~layout_opt.errors.InputError` on bad input."""
+    if Path(path).suffix.lower() in (".csv", ".json"):
+        from .layout_csv import load_layout_export
+        return load_layout_export(path)
     data = read_yaml_mapping(path, what="layout file")
     return layout_from_mapping(data, file=str(path))
