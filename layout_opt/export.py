@@ -312,6 +312,7 @@ def layout_csv_text(layout: Layout) -> str:
     :func:`layout_opt.config.layout_csv.load_layout_csv` reads it back.
     """
     mapping = layout.to_mapping()
+    mapping["size"] = clean_number(layout.size, layout.size)
     lines = ["# layout-opt layout (CSV): one row per single-axis accelerometer; positions x, y, z [m] in the "
              "body frame, ux, uy, uz the unit sensing axis, part = sensors sharing one package (the layout's "
              "units), angle_deg = a board part's rotation about the board normal +z [deg] (blank off a board)"]
@@ -346,6 +347,7 @@ def _fmt(y: float) -> str:
 def layout_mapping(layout: Layout) -> dict[str, Any]:
     """The layout-file mapping with the numbers of :func:`clean_number` (the layout YAML's content)."""
     out = layout.to_mapping()
+    out["size"] = clean_number(layout.size, layout.size)
     pos = _clean_positions(layout)
     ax = _clean_axes(layout)
     out["accelerometers"] = [
@@ -367,8 +369,20 @@ def layout_json_text(layout: Layout, *, model: str | None = None) -> str:
     data = layout_mapping(layout)
     ev = evaluation_dict(evaluate(layout), model=mdl)
     ev["model_note"] = f"decoder of model {mdl}: {note}"
-    data["evaluation"] = ev
+    data["evaluation"] = _clean_relative(ev)
     return _pretty_json(to_jsonable(data)) + "\n"
+
+
+def _clean_relative(obj: Any) -> Any:
+    """Every float of a computed summary to 15 significant digits at most (relative 1e-15): the last
+    binary digit's noise goes (1.9999999999999998 -> 2.0), every digit a table could show stays."""
+    if isinstance(obj, dict):
+        return {k: _clean_relative(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean_relative(v) for v in obj]
+    if isinstance(obj, float):
+        return clean_number(obj, abs(obj), digits_tol=1e-15)
+    return obj
 
 
 def _pretty_json(obj: Any, indent: int = 0) -> str:

@@ -6,6 +6,7 @@ import ast
 import io
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -82,6 +83,11 @@ def test_csv_and_json_write_0_034_not_its_round_off():
     assert data["accelerometers"][0]["position"] == [0.034, 0.0, -0.035]
     assert data["accelerometers"][1]["axis"] == [0.6, 0.8, 0.0]
     assert "0.0340000000000005" not in E.layout_json_text(lay)
+    # the evaluation summary drops the last binary digit's noise (1.9999999999999998, 1.0000000000000002)
+    summary = E.layout_json_text(load_layout(PAPER))
+    numbers = re.findall(r"-?\d+\.\d+(?:e[-+]?\d+)?", summary)
+    digits = {x: len(x.lstrip("-").split("e")[0].replace(".", "").lstrip("0")) for x in numbers}
+    assert max(digits.values()) <= 15, [x for x, d in digits.items() if d > 15]
 
 
 # -- CSV ----------------------------------------------------------------------------------------------
