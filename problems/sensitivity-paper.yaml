@@ -22,7 +22,7 @@ sensitivity:
   bias_error: 0.0            # [m/s^2] (0: calibrated)
   samples: 4000
   seed: 0
-  gravity: false             # true adds 9.81 m/s^2 along gravity_direction (body +z) to f = p'' + g
+  gravity: false             # true adds 9.80665 m/s^2 (standard gravity) along gravity_direction (body +z) to f = p'' + g
   gravity_direction: [0, 0, 1]
   excitation:
     - sinusoid:              # the paper's time-domain case: one period of 1 Hz, 100 steps

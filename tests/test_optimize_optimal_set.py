@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from layout_opt.io import to_jsonable
-from layout_opt.optimize.optimal_set import optimal_set_facts, prism_layout
+from layout_opt.studies.optimal_set import optimal_set_facts, prism_layout
 
 ROOT = Path(__file__).resolve().parents[1]
 BOUND = math.sqrt(1.5)
@@ -64,7 +64,7 @@ def test_prism_layout_is_a_model6_optimum_but_not_model9_exact():
 
 
 def test_committed_facts_match_the_generator():
-    """results/optimal-set/facts.json is the output of `python -m layout_opt.optimize.optimal_set`."""
+    """results/optimal-set/facts.json is the output of `python -m layout_opt.studies.optimal_set`."""
     committed = json.loads((ROOT / "results" / "optimal-set" / "facts.json").read_text())
     fresh = to_jsonable(optimal_set_facts(starts=committed["starts"], seed=committed["seed"]))
     _close(committed, fresh)

@@ -13,8 +13,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from layout_opt.cli.main import main
-from layout_opt.cli.pareto import load_pareto_problem
 from layout_opt.config.layout_file import load_layout
+from layout_opt.config.pareto import load_pareto_problem
 from layout_opt.model import Layout
 from layout_opt.pareto import FrontSpec, _Scalarised, angular_error, non_dominated, term_values, trace_front
 from layout_opt.problem import DesignProblem

@@ -52,7 +52,7 @@ def test_issue_example_section_and_gravity():
     })
     st = spec.states()
     assert st.n == 4 and spec.model == "9"
-    np.testing.assert_allclose(st.specific_force[0], [0.1, 0.5, 0.2 - 9.81])
+    np.testing.assert_allclose(st.specific_force[0], [0.1, 0.5, 0.2 - 9.80665], rtol=1e-15)
     assert spec.error_model().variance_factor == 1.0
 
 
@@ -165,19 +165,27 @@ def test_cli_rejects_bad_flags_and_small_layouts(tmp_path, capsys):
 # ---------------------------------------------------------------------------------------------------
 # figures and benchmark (smoke: produced, readable, seeded; numbers not asserted)
 # ---------------------------------------------------------------------------------------------------
-def test_paper_figures_are_written(tmp_path):
-    from layout_opt.plots.paper_figures import SEED, write_paper_figures
+def test_paper_figures_are_computed_and_drawn():
+    """The study computes the data (no files); the plots module draws one Figure per record."""
+    from matplotlib.figure import Figure
 
-    paths = write_paper_figures(tmp_path)
-    names = {p.name for p in paths}
-    for stem in ("fig2_position_error_A1", "fig3_axis_error_A1", "fig4_accelerometer_output_errors",
-                 "fig5_six_axis_error_paper-spherical-12", "fig6_six_axis_error_wang-edges-12",
-                 "fig6_six_axis_error_wang-edges-12_gravity"):
-        assert stem + ".png" in names
-    for p in paths:
-        assert p.stat().st_size > 10000 or p.suffix == ".json"
-    meta = json.loads((tmp_path / "paper_figures.json").read_text())
+    from layout_opt.config.layout_file import load_layout
+    from layout_opt.plots.paper_figures import paper_figures
+    from layout_opt.studies.paper_figures import GRAVITY_TEXT, SEED, run
+
+    lays = ROOT / "problems" / "layouts"
+    data = run(load_layout(lays / "paper-spherical-12.yaml"), load_layout(lays / "wang-edges-12.yaml"))
+    drawn = paper_figures(data)
+    names = [n for n, _ in drawn]
+    assert names == [f"{s}.png" for s in (
+        "fig2_position_error_A1", "fig3_axis_error_A1", "fig4_accelerometer_output_errors",
+        "fig5_six_axis_error_paper-spherical-12", "fig6_six_axis_error_wang-edges-12",
+        "fig5_six_axis_error_paper-spherical-12_gravity", "fig6_six_axis_error_wang-edges-12_gravity",
+        "sensitivity_first_order_validity")]
+    assert all(isinstance(f, Figure) and f.axes for _, f in drawn)
+    meta = data.summary_json()
     assert meta["seed"] == SEED
+    assert meta["gravity"] == GRAVITY_TEXT == "gravity 9.80665 m/s^2 along body +z"  # standard gravity
     assert meta["fig2"]["max_abs_error"] == pytest.approx(0.01)  # |u.(alpha x dr)| <= 5 * 2 * 1 mm
     # the paper's reading of Fig. 5/6: angular error dominates; its layout beats the reference one
     ex = meta["expected_rms_first_order"]

@@ -147,9 +147,9 @@ def test_sinusoid_rate_is_the_integral_of_the_angular_acceleration():
     np.testing.assert_allclose(np.abs(a).max(axis=0), [10, 5, 5], rtol=1e-6)
 
 
-def test_gravity_adds_9_81_along_the_stated_axis():
+def test_gravity_adds_standard_gravity_along_the_stated_axis():
     s = with_gravity(constant_states([((0, 0, 0), (0, 0, 0))]), direction=(0, 2.0, 0))
-    np.testing.assert_allclose(s.specific_force, [[0, 9.81, 0]])
+    np.testing.assert_allclose(s.specific_force, [[0, 9.80665, 0]], rtol=1e-15)  # standard gravity, not 9.81
     with pytest.raises(ValueError, match="non-zero"):
         with_gravity(s, direction=(0, 0, 0))
 
@@ -266,7 +266,7 @@ def test_monte_carlo_is_deterministic_per_seed():
 
 def test_monte_carlo_reading_variance_matches_first_order_per_sensor():
     """E[dA_i^2] per accelerometer, independent of the decoder."""
-    sts = constant_states([((1, -2, 9.81), (5, 5, 5), (1, 1, 1))])
+    sts = constant_states([((1, -2, 9.80665), (5, 5, 5), (1, 1, 1))])
     err = ErrorModel()
     inst = draw_installation(err, WANG.n, 40000, 9)
     e = reading_errors(WANG, inst, sts)[:, 0, :]

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import importlib
 from pathlib import Path
 
 from ..config.layout_file import load_layout
@@ -45,6 +44,25 @@ def load_reference_layouts(directory: Path) -> dict:
     return layouts
 
 
+def write_figures(directory: Path, layouts: dict) -> list[str]:
+    """Compute the error-analysis figures (:mod:`layout_opt.studies.paper_figures`), draw them
+    (:mod:`layout_opt.plots.paper_figures`) and write the PNGs and ``paper_figures.json`` into
+    ``directory``; returns the file names in order. ``layouts``: name -> Layout, with
+    paper-spherical-12 and wang-edges-12."""
+    from ..plots import save_figure
+    from ..plots.paper_figures import paper_figures
+    from ..studies.paper_figures import run as paper_figures_study
+
+    data = paper_figures_study(layouts["paper-spherical-12"], layouts["wang-edges-12"])
+    names = []
+    for name, fig in paper_figures(data):
+        save_figure(fig, Path(directory) / name)
+        names.append(name)
+    atomic_write_text(Path(directory) / "paper_figures.json", dump_json(data.summary_json()))
+    names.append("paper_figures.json")
+    return names
+
+
 def run(args: argparse.Namespace) -> int:
     layout_dir = Path(args.layouts) if args.layouts else default_layout_dir()
     layouts = load_reference_layouts(layout_dir)
@@ -65,16 +83,7 @@ def run(args: argparse.Namespace) -> int:
     with atomic_directory(out) as tmp:
         for name, text in files.items():
             atomic_write_text(tmp / name, text)
-        figures = []
-        if not args.no_figures:
-            try:
-                mod = importlib.import_module("layout_opt.plots.paper_figures")
-            except ModuleNotFoundError as exc:
-                if exc.name != "layout_opt.plots.paper_figures":
-                    raise
-                mod = None
-            if mod is not None:
-                figures = [Path(p).name for p in mod.write_paper_figures(tmp, layouts=layout_dir)]
+        figures = [] if args.no_figures else write_figures(tmp, layouts)
         atomic_write_text(tmp / "README.md", _readme(sorted(files), figures))
     print(f"wrote {len(files) + len(figures) + 1} files to {out}/")
     for name in sorted(files) + figures:

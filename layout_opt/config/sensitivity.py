@@ -11,7 +11,7 @@
       bias_error: 0.0            # optional [m/s^2]
       samples: 4000              # Monte-Carlo samples (the CLI's default)
       seed: 0
-      gravity: false             # true: add 9.81 m/s^2 along gravity_direction to every state's f
+      gravity: false             # true: add G0 = 9.80665 m/s^2 along gravity_direction to every state's f
       gravity_direction: [0, 0, 1]
       excitation:                # list of constant states and/or sinusoids (default: the paper's sinusoid)
         - {specific_force: [0.1, 0.5, 0.2], angular_acceleration: [10, 5, 5], angular_velocity: [1, 1, 1]}

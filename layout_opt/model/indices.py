@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import kernel
+from .constants import G0
 from .layout import Layout
 from .observation import MODELS, SIX_UNKNOWNS, nuisance_columns, six_columns
 
@@ -46,7 +47,6 @@ __all__ = [
 
 DEFAULT_RTOL = 1e-9
 VALIDITY_TOL = 1e-6  # largest |coefficient| / a a model may assume zero (files carry ~12 digits)
-G0 = 9.80665  # standard gravity [m/s^2], for ug -> m/s^2
 
 
 @dataclass(frozen=True)

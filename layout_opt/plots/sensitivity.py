@@ -1,6 +1,7 @@
 """Figures of the installation-error analysis: colour-map slices of an error cube and error time series.
 
-The functions take plain arrays (computed by :mod:`layout_opt.sensitivity`) and return Figures.
+The functions take plain arrays (computed with :mod:`layout_opt.sensitivity`, e.g. by
+:mod:`layout_opt.studies.paper_figures`) and return Figures.
 """
 
 from __future__ import annotations

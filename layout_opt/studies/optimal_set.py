@@ -1,6 +1,7 @@
 """The optimal set of the paper's problem, computed (the numbers of results/optimal-set/README.md).
 
-Run ``python -m layout_opt.optimize.optimal_set`` to print them as JSON (that output is committed as
+``run`` (= :func:`optimal_set_facts`) returns them as a JSON-able dict; run
+``python -m layout_opt.studies.optimal_set`` to print them as JSON (that output is committed as
 ``results/optimal-set/facts.json``); ``tests/test_optimize_optimal_set.py`` checks the same facts.
 
 Facts computed:
@@ -25,10 +26,10 @@ from ..compare import compare_layouts
 from ..config.layout_file import load_layout
 from ..geometry import FacePattern, SphereParameterisation, face_patterns
 from ..model import Layout, evaluate_model, observation_matrix, six_columns
+from ..optimize import optimize
 from ..problem import DesignProblem
-from . import optimize
 
-__all__ = ["optimal_set_facts", "prism_layout"]
+__all__ = ["run", "optimal_set_facts", "prism_layout"]
 
 _NAMES = ("+x", "-x", "+y", "-y", "+z", "-z")
 
@@ -150,6 +151,9 @@ def optimal_set_facts(*, starts: int = 20, seed: int = 0, paper_path: str = "pro
                        "positions_vs_paper": _cmp(lay, paper, True)})
     out["prism_family"] = prisms
     return out
+
+
+run = optimal_set_facts  # the study's entry point (run(...) -> data), under its descriptive name too
 
 
 if __name__ == "__main__":  # pragma: no cover - the generator of results/optimal-set/facts.json
