@@ -1,35 +1,39 @@
 """``layout-opt redundancy FILE``: parity space, fault detectability / isolability, failure
 combinatorics and (with ``--fdi``) a simulated parity-test fault detection and isolation scheme.
 
-Also :func:`write_reference_results`, which produces the committed ``results/redundancy/``.
+A thin wrapper: checks the arguments, calls :func:`layout_opt.redundancy.analyse`, prints and writes.
+Also :func:`write_reference_results`, which writes the committed ``results/redundancy/``.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import sys
+import time
 from pathlib import Path
 
 from ..config.layout_file import load_layout
 from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, dump_json
-from ..model import MODELS, Layout
+from ..model import MODELS
 from ..redundancy import (
     MAX_PATTERNS,
-    Motion,
+    MOTIONS,
+    analyse,
+    check_fdi_size,
     default_model,
-    failure_analysis,
     parity_analysis,
-    report_dict,
+    reference_data,
     report_text,
-    simulate_fdi,
+    summary_text,
 )
 
-FDI_LIMIT = 20_000_000  # simulated readings (sensors x runs x samples x sensors) held in memory at once
-
 HELP = "redundancy of a layout: parity space, fault detection/isolation, tolerated failures"
+MAX_SENSORS = 2000  # the parity analysis holds several N x N matrices (projector, angles, Gram)
+PROGRESS_AFTER_S = 2.0  # without --progress, report progress once a run has taken this long
 
-__all__ = ["HELP", "configure", "run", "analyse", "write_reference_results"]
+__all__ = ["HELP", "MAX_SENSORS", "configure", "run", "write_reference_results"]
 
 
 def configure(p: argparse.ArgumentParser) -> None:
@@ -45,48 +49,22 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--sigma", type=float, default=1e-3, help="accelerometer noise sigma [m/s^2] (1e-3)")
     p.add_argument("--fault", type=float, default=6.0, help="fault size in units of sigma (6)")
     p.add_argument("--false-alarm", type=float, default=1e-3, help="design false-alarm rate per sample (1e-3)")
-    p.add_argument("--motion", choices=["sinusoid", "constant", "paper"], default="sinusoid",
+    p.add_argument("--motion", choices=list(MOTIONS), default="sinusoid",
                    help="excitation of --fdi: 'sinusoid' (2 Hz rate and force sinusoids about a constant rate, "
                         "gravity; 200 Hz sampling), 'constant' (constant rate and gravity) or 'paper' (the "
-                        "sensitivity module's 1 Hz paper excitation with gravity, --samples steps per period)")
+                        "paper's 1 Hz excitation with gravity, --samples steps per period); gravity is standard "
+                        "gravity 9.80665 m/s^2")
     p.add_argument("--max-patterns", type=int, default=MAX_PATTERNS,
                    help=f"enumerate failure patterns up to this many per k, else sample ({MAX_PATTERNS})")
+    p.add_argument("--failure-samples", type=int, metavar="N",
+                   help="failure patterns drawn per sampled k (default: --max-patterns, fewer at large N; "
+                        "see the report's 'patterns' line)")
+    p.add_argument("--k-max", type=int, metavar="K",
+                   help="largest number of failed sensors examined (default N - 6 when the layout identifies "
+                        "(f, alpha))")
+    p.add_argument("--progress", action="store_true",
+                   help=f"report progress on stderr after every k (default: once a run takes {PROGRESS_AFTER_S:g} s)")
     p.add_argument("--out", metavar="DIR", help="also write redundancy.json, redundancy.txt and figures to DIR")
-
-
-def motion_for(name: str, samples: int):
-    """The excitation named on the command line (see ``--motion``)."""
-    if name == "sinusoid":
-        return Motion()
-    if name == "constant":
-        return Motion(w1=(0.0, 0.0, 0.0), a1=(0.0, 0.0, 0.0))
-    if name == "paper":
-        try:
-            from ..sensitivity import sinusoidal_states, with_gravity
-        except ImportError as exc:  # pragma: no cover - the sensitivity module ships with the package
-            raise InputError(f"--motion paper needs layout_opt.sensitivity ({exc})") from None
-        return with_gravity(sinusoidal_states(steps=samples))
-    raise InputError(f"--motion: expected sinusoid, constant or paper, got {name!r}")
-
-
-def analyse(layout: Layout, model: str, *, fdi: bool = False, seed: int = 0, trials: int = 200,
-            samples: int = 40, sigma: float = 1e-3, fault: float = 6.0, false_alarm: float = 1e-3,
-            max_patterns: int = MAX_PATTERNS, motion: str = "sinusoid") -> tuple[dict, object]:
-    """The report dict (and the ParityAnalysis) of one layout and model; ``fault`` in units of sigma."""
-    par = parity_analysis(layout, model)
-    fa = failure_analysis(layout, model, max_patterns=max_patterns, rng=seed)
-    sims = None
-    if fdi:
-        exc = motion_for(motion, samples)
-        sims = {kind: simulate_fdi(layout, model, kind=kind, fault=fault * sigma, sigma=sigma,
-                                   false_alarm=false_alarm, trials=trials, samples=samples, rng=seed + i,
-                                   motion=exc)
-                for i, kind in enumerate(("bias", "step"))}
-    data = report_dict(layout, par, fa, sims)
-    if fdi:
-        for f in data["fdi"].values():
-            f["motion"] = motion
-    return data, par
 
 
 def _check(args: argparse.Namespace) -> None:
@@ -96,9 +74,29 @@ def _check(args: argparse.Namespace) -> None:
     if not 0 < args.false_alarm < 1:
         raise InputError(f"--false-alarm: expected a probability in (0, 1), got {args.false_alarm!r}")
     for flag, val, low in (("--trials", args.trials, 1), ("--samples", args.samples, 2),
-                           ("--max-patterns", args.max_patterns, 1)):
-        if val < low:
+                           ("--max-patterns", args.max_patterns, 1), ("--failure-samples", args.failure_samples, 1),
+                           ("--k-max", args.k_max, 0)):
+        if val is not None and val < low:
             raise InputError(f"{flag}: expected an integer >= {low}, got {val}")
+
+
+class _Progress:
+    """Progress of the failure table on stderr: every k with --progress, else once the run is slow."""
+
+    def __init__(self, always: bool, name: str) -> None:
+        self.always = always
+        self.name = name
+        self.t0 = time.perf_counter()
+        self.last = -math.inf
+
+    def __call__(self, k: int, k_max: int, evaluated: int, exact: bool) -> None:
+        now = time.perf_counter() - self.t0
+        if not self.always and (now < PROGRESS_AFTER_S or now - self.last < 1.0):
+            return
+        self.last = now
+        how = "exact" if exact else "sampled"
+        print(f"redundancy: {self.name}: failures k = {k} of at most {k_max} ({evaluated:,} patterns, {how}), "
+              f"{now:.1f} s", file=sys.stderr, flush=True)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -107,18 +105,25 @@ def run(args: argparse.Namespace) -> int:
     if layout.n < 6:
         raise InputError(f"expected at least 6 accelerometers (six unknowns p'', w'), got {layout.n}",
                          file=args.file, key="accelerometers")
+    if layout.n > MAX_SENSORS:
+        raise InputError(f"N = {layout.n} accelerometers: redundancy supports at most {MAX_SENSORS} (its parity "
+                         f"analysis holds N x N matrices, {layout.n**2 * 8 / 2**20:.0f} MiB each at this N)",
+                         file=args.file, key="accelerometers")
+    if args.k_max is not None and args.k_max > layout.n - 1:
+        raise InputError(f"--k-max: expected at most N - 1 = {layout.n - 1}, got {args.k_max}")
+    if args.fdi:
+        try:
+            check_fdi_size(layout.n, args.trials, args.samples)
+        except ValueError as exc:
+            raise InputError(f"--fdi: {exc} (--trials, --samples)") from None
     model = args.model or default_model(layout)
-    size = layout.n**2 * args.trials * args.samples
-    if args.fdi and size > FDI_LIMIT:
-        raise InputError(f"--fdi with N = {layout.n}: N^2 x --trials x --samples = {size:.3g} readings is "
-                         f"too many (limit {FDI_LIMIT:.0e}); lower --trials or --samples")
-    par = parity_analysis(layout, model)
-    if args.fdi and par.dim == 0:
+    if args.fdi and (par := parity_analysis(layout, model)).dim == 0:
         raise InputError(f"model {model} has no redundancy on this layout (rank {par.rank} = N): "
                          "no parity space, so no fault detection (--fdi)", file=args.file)
     data, par = analyse(layout, model, fdi=args.fdi, seed=args.seed, trials=args.trials, samples=args.samples,
                         sigma=args.sigma, fault=args.fault, false_alarm=args.false_alarm,
-                        max_patterns=args.max_patterns, motion=args.motion)
+                        max_patterns=args.max_patterns, motion=args.motion, k_max=args.k_max,
+                        pattern_samples=args.failure_samples, progress=_Progress(args.progress, layout.name))
     text = report_text(data)
     if args.out:
         with atomic_directory(args.out) as tmp:
@@ -149,90 +154,26 @@ def _write_one(out: Path, stem: str, data: dict, par, text: str) -> None:
 # Committed reference results
 # ----------------------------------------------------------------------------------------------------
 
-REFERENCE_FDI = {"seed": 0, "trials": 200, "samples": 40, "sigma": 1e-3, "fault": 6.0, "false_alarm": 1e-3,
-                 "motion": "sinusoid"}
-
-
-def reference_data(layouts_dir: str | Path = "problems/layouts") -> dict[str, dict[str, dict]]:
-    """Every reference layout under every model (FDI for paper-spherical-12, models 9 and 6)."""
-    out: dict[str, dict[str, dict]] = {}
-    for path in sorted(Path(layouts_dir).glob("*.yaml")):
-        layout = load_layout(path)
-        out[layout.name] = {}
-        for model in MODELS:
-            fdi = layout.name == "paper-spherical-12" and model in ("9", "6")
-            out[layout.name][model] = analyse(layout, model, fdi=fdi, **REFERENCE_FDI)[0]
-    return out
-
-
-def _summary(data: dict[str, dict[str, dict]]) -> str:
-    lines = [
-        "Redundancy of the reference layouts (layout-opt redundancy; regenerate with",
-        "  python -c 'from layout_opt.cli.redundancy import write_reference_results as w; w()')",
-        "status: only paper-spherical-12 is documented geometry; the others are reconstructions, derived or",
-        "guessed layouts (see each file's 'status'). 'valid' = the model's assumption holds for the layout.",
-        "",
-        f"{'layout':<24}{'status':<15}{'model':>5}{'valid':>6}{'rank':>5}{'p':>3}{'detect':>7}{'isolable':>9}"
-        f"{'groups':>7}{'min angle':>10}{'tolerates':>10}{'GDOP':>8}{'worst k=1':>10}",
-    ]
-    for name, models in data.items():
-        for model, d in models.items():
-            k1 = d["failures"][0]["worst_gdop"] if d["failures"] else None
-            k1s = f"{k1:.4f}" if k1 is not None else "-"
-            gd = f"{d['gdop']:.4f}" if d["gdop"] is not None else "-"
-            ang = "-" if d["min_parity_angle_deg"] is None else f"{d['min_parity_angle_deg']:.3f}"
-            lines.append(
-                f"{name:<24}{d['status'] or '-':<15}{model:>5}{('yes' if d['model_valid'] else 'no'):>6}"
-                f"{d['rank']:>5}{d['parity_dim']:>3}{('all' if all(d['detectable']) else 'no'):>7}"
-                f"{('yes' if d['isolable'] else 'no'):>9}{len(d['indistinguishable_groups']):>7}"
-                f"{ang:>10}{d['tolerates']:>10}{gd:>8}{k1s:>10}")
-    paper = data.get("paper-spherical-12", {}).get("9")
-    if paper:
-        k3 = next((c for c in paper["failures"] if c["k"] == 3), None)
-        lines += [
-            "",
-            "The paper's claims for its own layout (paper-spherical-12, model 9):",
-            f"  9-of-12 subsets that solve model 9: {k3['solvable'] if k3 else '-'} of {k3['total'] if k3 else '-'} "
-            "(the paper's '64 combinations')",
-            f"  redundancy (parity dimension): {paper['parity_dim']}; every single fault detectable: "
-            f"{'yes' if all(paper['detectable']) else 'no'}; every single fault isolable: "
-            f"{'yes' if paper['isolable'] else 'no'}",
-            "  indistinguishable groups: " + "; ".join(", ".join(g) for g in paper["indistinguishable_groups"]),
-            f"  tolerates any {paper['tolerates']} failure(s)",
-        ]
-        for model in ("9", "6"):
-            for kind, f in (data["paper-spherical-12"][model].get("fdi") or {}).items():
-                m = f["mean"]
-                lines.append(
-                    f"  FDI, model {model}, {kind} faults of {f['fault'] / f['sigma']:.3g} sigma: detection "
-                    f"{m['detection_rate']:.3f} (analytic {m['detection_expected']:.3f}), false alarms "
-                    f"{f['false_alarm_rate']:.2g} (design {f['false_alarm']:g}), correct isolation "
-                    f"{m['isolation_rate']:.3f} (group {m['group_isolation_rate']:.3f}); RMS |f error| "
-                    f"healthy {m['error_f_healthy']:.3g}, faulty {m['error_f_faulty']:.3g}, reconfigured "
-                    f"{m['error_f_reconfigured']:.3g} m/s^2")
-    return "\n".join(lines) + "\n"
-
 
 def write_reference_results(out_dir: str | Path = "results/redundancy",
                             layouts_dir: str | Path = "problems/layouts", *, figures: bool = True) -> dict:
     """Write ``results/redundancy/`` (replacing it whole): one JSON per layout (all models), the
-    summary table, the paper layout's text reports and, with ``figures``, its PNGs. Returns the data."""
-    from ..redundancy import parity_analysis as _pa
-
-    data = reference_data(layouts_dir)
-    layouts = {load_layout(p).name: load_layout(p) for p in sorted(Path(layouts_dir).glob("*.yaml"))}
+    summary table, the paper layout's text reports and, with ``figures``, its PNGs. Returns the data
+    (:func:`layout_opt.redundancy.reference_data` of every ``*.yaml`` in ``layouts_dir``)."""
+    layouts = {lay.name: lay for lay in (load_layout(p) for p in sorted(Path(layouts_dir).glob("*.yaml")))}
+    data = reference_data(layouts.values())
     with atomic_directory(out_dir) as tmp:
         out = Path(tmp)
         for name, models in data.items():
             atomic_write_text(out / f"{name}.json", dump_json(models))
-        atomic_write_text(out / "summary.txt", _summary(data))
+        atomic_write_text(out / "summary.txt", summary_text(data))
         paper = data.get("paper-spherical-12")
         if paper:
             for model in ("9", "6"):
                 text = report_text(paper[model]) + "\n"
                 if figures:
                     _write_one(out, f"paper-spherical-12-model{model}", paper[model],
-                               _pa(layouts["paper-spherical-12"], model), text.rstrip("\n"))
+                               parity_analysis(layouts["paper-spherical-12"], model), text.rstrip("\n"))
                 else:
                     atomic_write_text(out / f"paper-spherical-12-model{model}.txt", text)
                     atomic_write_text(out / f"paper-spherical-12-model{model}.json", dump_json(paper[model]))

@@ -29,11 +29,13 @@ def parity_angle_figure(cos: np.ndarray, names: list[str] | tuple[str, ...], *, 
     ang = np.degrees(np.arccos(c))
     np.fill_diagonal(ang, np.nan)  # a sensor with itself: not a pair
     n = len(names)
-    fig = new_figure(0.42 * n + 3.0, 0.38 * n + 2.2)
+    # at most 16 x 15 inches whatever N (N = 1000 would otherwise ask for a 2-gigapixel image)
+    fig = new_figure(min(0.42 * n + 3.0, 16.0), min(0.38 * n + 2.2, 15.0))
     ax = fig.add_subplot(1, 1, 1)
     im = ax.imshow(ang, cmap="viridis", vmin=0.0, vmax=90.0)
-    ax.set_xticks(range(n), labels=list(names), rotation=90)
-    ax.set_yticks(range(n), labels=list(names))
+    if n <= 60:
+        ax.set_xticks(range(n), labels=list(names), rotation=90)
+        ax.set_yticks(range(n), labels=list(names))
     if n <= 20:
         for i in range(n):
             for j in range(n):
@@ -66,7 +68,8 @@ def failure_figure(data: dict) -> Figure:
     ax.plot(ks, finite(mean), "s--", color="C0", label="mean GDOP over solvable patterns")
     ax.set_xlabel("number of failed sensors k")
     ax.set_ylabel("effective GDOP (dimensionless)")
-    ax.set_xticks(ks)
+    if len(ks) <= 30:
+        ax.set_xticks(ks)
     ax.grid(alpha=0.3)
     ax2 = ax.twinx()
     ax2.bar(ks, frac, color="0.6", alpha=0.35, width=0.6, label="solvable fraction of patterns")
