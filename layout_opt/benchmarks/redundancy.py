@@ -11,9 +11,11 @@ here.
 
 on the same failure patterns: those ``layout-opt redundancy`` evaluates for the cube (every k, exact
 enumeration up to 100 000 patterns, seeded samples beyond), in quick mode every ``stride``-th of them.
-The two must agree (solvable counts and worst GDOP per k); ``agree`` says whether they did.
-``redundancy_speedup_vs_rank_loop`` = loop time / batched time. Also timed: the whole report
-(:func:`layout_opt.redundancy.analyse`) of both layouts. Targets: speedup >= 20, N = 96 report < 10 s.
+The two must agree (solvability of every pattern, GDOP to 1e-9); ``agree`` says whether they did.
+``redundancy_speedup_vs_rank_loop`` = loop CPU time / batched CPU time (``_wall``: the same in wall
+clock). Also timed (wall clock): the whole report (:func:`layout_opt.redundancy.analyse`) of both
+layouts, ``redundancy_report_s_n24`` and ``redundancy_report_s_n96``. Targets: speedup >= 20, N = 96
+report < 10 s.
 """
 
 from __future__ import annotations
@@ -103,20 +105,38 @@ def _worst(solv: np.ndarray, gd: np.ndarray) -> float:
     return float(np.max(gd[solv])) if solv.any() else math.inf
 
 
-def run_redundancy_benchmark(*, quick: bool = False, stride: int | None = None, repeats: int | None = None) -> dict:
+def _clock() -> tuple[float, float]:
+    return time.perf_counter(), time.process_time()
+
+
+def _since(t0: tuple[float, float]) -> tuple[float, float]:
+    return time.perf_counter() - t0[0], time.process_time() - t0[1]
+
+
+def run_redundancy_benchmark(*, quick: bool = False, stride: int | None = None, repeats: int | None = None,
+                             reports: bool = True) -> dict:
     """Time the batched failure analysis against the rank loop on the cube's report patterns.
+
+    Both are timed in CPU time of this process (``time.process_time``; BLAS single-threaded in the bench's
+    child processes), which a shared machine disturbs far less than the wall clock; wall times are
+    reported beside. The batched timing is the best of ``repeats``, the loop runs once.
 
     Parameters
     ----------
     quick : bool
-        Every 50th pattern of each k (default stride; full: every pattern), one repeat of the report timings.
+        Every 20th pattern of each k (default stride; full: every pattern, about 1.36 million), one repeat.
     stride : int, optional
         Use every ``stride``-th pattern of each k.
     repeats : int, optional
-        Repetitions of the batched timing and of the report timings (best is kept); default 3 (quick 1).
+        Repetitions of the batched timing (default 3) and of the report timings (default 3, quick 1);
+        the best is kept.
+    reports : bool
+        Also time the whole report (:func:`~layout_opt.redundancy.analyse`) of the N = 24 and N = 96
+        layouts (else those figures are None).
     """
-    stride = stride or (50 if quick else 1)
-    repeats = repeats or (1 if quick else 3)
+    stride = stride or (20 if quick else 1)
+    report_repeats = repeats or (1 if quick else 3)
+    repeats = repeats or 3
     cube = cube_triads()
     model = "12"
     h = observation_matrix(cube, model)
@@ -124,52 +144,60 @@ def run_redundancy_benchmark(*, quick: bool = False, stride: int | None = None, 
     sets = [(k, exact, removed[::stride]) for k, exact, removed in report_patterns(cube, model)]
     n_patterns = sum(r.shape[0] for _, _, r in sets)
 
-    t_batched = math.inf
+    t_batched = (math.inf, math.inf)
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = _clock()
         batched = [evaluate_patterns(cube, model, r) for _, _, r in sets]
-        t_batched = min(t_batched, time.perf_counter() - t0)
-    t0 = time.perf_counter()
+        t_batched = min(t_batched, _since(t0), key=lambda t: t[1])
+    t0 = _clock()
     loop = [rank_loop(h, r) for _, _, r in sets]
-    t_loop = time.perf_counter() - t0
+    t_loop = _since(t0)
 
     per_k = []
     agree = True
     for (k, exact, r), b, (ls, lg) in zip(sets, batched, loop, strict=True):
         wb, wl = _worst(b.solvable, b.gdop), _worst(ls, lg)
-        same = (int(b.solvable.sum()) == int(ls.sum())
+        same = (bool(np.array_equal(b.solvable, ls))
+                and bool(np.allclose(b.gdop[ls], lg[ls], rtol=1e-9, atol=0.0))
                 and (wb == wl or (math.isfinite(wb) and abs(wb - wl) <= 1e-9 * wl)))
-        agree &= bool(same)
+        agree &= same
         per_k.append({"k": k, "exact": exact, "patterns": int(r.shape[0]), "solvable_batched": int(b.solvable.sum()),
                       "solvable_loop": int(ls.sum()), "worst_gdop_batched": wb if math.isfinite(wb) else None,
-                      "worst_gdop_loop": wl if math.isfinite(wl) else None, "direct": int(b.direct.sum())})
+                      "worst_gdop_loop": wl if math.isfinite(wl) else None, "direct": int(b.direct.sum()),
+                      "agree": same})
 
-    reports = {}
-    for lay in (cube, sphere_triads(32)):
-        mdl = model if lay.n == 24 else default_model(lay)
-        best = math.inf
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            data, _ = analyse(lay, mdl)
-            best = min(best, time.perf_counter() - t0)
-        reports[str(lay.n)] = {"layout": lay.name, "model": mdl, "time_s": best, "tolerates": data["tolerates"],
-                               "patterns_exact": data["patterns"]["exact"],
-                               "patterns_sampled": data["patterns"]["sampled"],
-                               "samples_per_k": data["patterns"]["samples_per_k"]}
+    report_times: dict = {}
+    if reports:
+        for lay in (cube, sphere_triads(32)):
+            mdl = model if lay.n == 24 else default_model(lay)
+            best = (math.inf, math.inf)
+            for _ in range(report_repeats):
+                t0 = _clock()
+                data, _ = analyse(lay, mdl)
+                best = min(best, _since(t0), key=lambda t: t[0])
+            report_times[str(lay.n)] = {
+                "layout": lay.name, "model": mdl, "wall_s": best[0], "cpu_s": best[1],
+                "tolerates": data["tolerates"], "patterns_exact": data["patterns"]["exact"],
+                "patterns_sampled": data["patterns"]["sampled"], "samples_per_k": data["patterns"]["samples_per_k"]}
     return {
         "layout": cube.name, "model": model, "n": cube.n, "quick": bool(quick), "stride": stride,
-        "repeats": repeats, "patterns": n_patterns, "ks": len(sets),
-        "batched_s": t_batched, "loop_s": t_loop,
-        "batched_us_per_pattern": 1e6 * t_batched / n_patterns, "loop_us_per_pattern": 1e6 * t_loop / n_patterns,
-        "redundancy_speedup_vs_rank_loop": t_loop / t_batched,
+        "repeats": repeats, "patterns": n_patterns, "ks": len(sets), "clock": "process_time",
+        "batched_s": t_batched[1], "loop_s": t_loop[1], "batched_wall_s": t_batched[0], "loop_wall_s": t_loop[0],
+        "batched_us_per_pattern": 1e6 * t_batched[1] / n_patterns, "loop_us_per_pattern": 1e6 * t_loop[1] / n_patterns,
+        "redundancy_speedup_vs_rank_loop": t_loop[1] / t_batched[1],
+        "redundancy_speedup_vs_rank_loop_wall": t_loop[0] / t_batched[0],
         "agree": bool(agree), "per_k": per_k,
-        "redundancy_report_s_n24": reports["24"]["time_s"], "redundancy_report_s_n96": reports["96"]["time_s"],
-        "reports": reports,
+        "redundancy_report_s_n24": report_times["24"]["wall_s"] if reports else None,
+        "redundancy_report_s_n96": report_times["96"]["wall_s"] if reports else None,
+        "reports": report_times,
         "targets": {"speedup_vs_rank_loop": TARGET_SPEEDUP, "report_s_n96": TARGET_REPORT_S_N96},
     }
 
 
 def memory_probe(*, quick: bool = False) -> None:
-    """A smaller re-run for the memory figures: the N = 96 report."""
-    lay = sphere_triads(32)
-    analyse(lay, default_model(lay))
+    """A re-run for the memory figures: the N = 96 report (quick: the cube's, 2000 patterns per sampled k)."""
+    if quick:
+        analyse(cube_triads(), "12", pattern_samples=2000)
+    else:
+        lay = sphere_triads(32)
+        analyse(lay, default_model(lay))

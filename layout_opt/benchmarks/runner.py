@@ -8,6 +8,8 @@ Items (the issue's numbering):
 3. ``sweep``     :func:`layout_opt.benchmarks.sweep.run_sweep_benchmark`
 4. ``mc``        :func:`layout_opt.benchmarks.sensitivity.run_mc_benchmark`, repeated; medians and spread
 5. memory of each, measured by :func:`layout_opt.benchmarks.memory.run_isolated`
+6. ``redundancy`` :func:`layout_opt.benchmarks.redundancy.run_redundancy_benchmark` (batched failure analysis
+   against the rank loop, and the report times)
 
 The object holds flat, stable figure names at the top level (``FIGURES`` lists them with their
 meaning; later versions compare with them), the machine (cores, CPU model, memory, library versions,
@@ -33,7 +35,7 @@ __all__ = ["run_bench", "machine_info", "render_table", "render_markdown", "figu
            "optimizer_item", "mc_item", "ITEMS"]
 
 SCHEMA = "layout-opt-bench/1"
-ITEMS = ("indices", "optimizer", "sweep", "mc")
+ITEMS = ("indices", "optimizer", "sweep", "mc", "redundancy")
 # One BLAS thread per process unless the user set otherwise: on a shared 2-core machine a multi-threaded
 # OpenBLAS spinning against other processes made scipy's SLSQP ~10x slower per evaluation (measured:
 # 1.3 ms vs 0.13 ms at load 5), which would inflate the baseline and every ratio against it.
@@ -141,6 +143,8 @@ _TARGETS = {
     "optimizer": ("layout_opt.benchmarks.runner:optimizer_item", "layout_opt.benchmarks.runner:optimizer_probe"),
     "sweep": ("layout_opt.benchmarks.sweep:run_sweep_benchmark", "layout_opt.benchmarks.sweep:memory_probe"),
     "mc": ("layout_opt.benchmarks.runner:mc_item", "layout_opt.benchmarks.runner:mc_probe"),
+    "redundancy": ("layout_opt.benchmarks.redundancy:run_redundancy_benchmark",
+                   "layout_opt.benchmarks.redundancy:memory_probe"),
 }
 
 
@@ -248,8 +252,16 @@ def _mc_figures(r: dict) -> dict:
     return out
 
 
+_REDUNDANCY_KEYS = ("redundancy_speedup_vs_rank_loop", "redundancy_report_s_n24", "redundancy_report_s_n96")
+
+
+def _redundancy_figures(r: dict) -> dict:
+    return {k: r[k] for k in _REDUNDANCY_KEYS} | {"redundancy_agree": r["agree"],
+                                                   "redundancy_patterns": r["patterns"]}
+
+
 _FIGURES = {"indices": _index_figures, "optimizer": _optimizer_figures, "sweep": _sweep_figures,
-            "mc": _mc_figures}
+            "mc": _mc_figures, "redundancy": _redundancy_figures}
 
 
 def _memory_figures(item: str, mem: dict) -> dict:
@@ -275,6 +287,7 @@ def figure_names() -> list[str]:
     names += ["sweep_source", "sweep_time_s_1_worker", "sweep_time_s_2_workers", "sweep_speedup_2_workers",
               "sweep_parallel_efficiency", "sweep_problems"]
     names += list(_MC_KEYS) + ["mc_loop_rate_n12", "mc_floor_rate_n12"]
+    names += list(_REDUNDANCY_KEYS) + ["redundancy_agree", "redundancy_patterns"]
     for item in ITEMS:
         names += list(_memory_figures(item, {"rss_peak_mib": 0, "rss_item_mib": 0, "children_rss_peak_mib": 0,
                                              "tracemalloc_peak_mib": 0}))
@@ -429,6 +442,15 @@ def render_table(d: dict) -> str:
                      f"{_fmt(d[f'memory_children_rss_peak_mib_{item}'], '.0f'):>6} "
                      f"{_fmt(d[f'memory_tracemalloc_peak_mib_{item}'], '.3g'):>8}   "
                      f"{d[f'wall_s_{item}']:>6.1f} s   {la_txt}")
+    lines.append("")
+    red = d["items"]["redundancy"]
+    lines.append(f"6. failure analysis, {red['layout']} (N = {red['n']}, model {red['model']}), {red['patterns']} "
+                 f"patterns over {red['ks']} k (CPU time; agree: {_fmt(red['agree'])}):")
+    lines.append(f"   batched {red['batched_us_per_pattern']:.3g} us/pattern, rank loop {red['loop_us_per_pattern']:.3g} "
+                 f"us/pattern: redundancy_speedup_vs_rank_loop = {_fmt(d['redundancy_speedup_vs_rank_loop'])} "
+                 f"(target {red['targets']['speedup_vs_rank_loop']:g})")
+    lines.append(f"   full report (layout-opt redundancy): N = 24 {_fmt(d['redundancy_report_s_n24'])} s, "
+                 f"N = 96 {_fmt(d['redundancy_report_s_n96'])} s (target < {red['targets']['report_s_n96']:g} s)")
     return "\n".join(lines) + "\n"
 
 

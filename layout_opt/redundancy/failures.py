@@ -100,6 +100,7 @@ _PIVOT_MIN = 1e-8  # relative pivots in [_NULL_TOL, _PIVOT_MIN) are not trusted:
 _CERT = 1e-16  # det G > _CERT max(1, s_max^2) / s_min^2 certifies the SVD test's rank of H_S (10x margin in s)
 _GDOP2_MAX = 1e8  # GDOP_S^2 max(1, s_max^2) below this certifies the eigenvalue test of J~ (10x margin)
 _REFINE_RTOL = 1e-9  # worst-pattern candidates: GDOP within this relative distance of the maximum
+_REFINE_MAX_ROWS = 64  # ... confirmed by the reference (an SVD of H_S) when H_S has at most this many rows
 _CHUNK_FLOATS = 1 << 20  # floats per working array of one chunk (8 MB)
 _MAX_CHUNK = 4096  # patterns per chunk (length-P vectors stay in cache: measured fastest)
 
@@ -256,9 +257,11 @@ class PatternEvaluation:
 
 
 def _kept_rows(n: int, removed: np.ndarray) -> np.ndarray:
-    keep = np.ones((removed.shape[0], n), dtype=bool)
-    np.put_along_axis(keep, removed, False, axis=1)
-    return np.nonzero(keep)[1].reshape(removed.shape[0], n - removed.shape[1])
+    """The complement of each row of ``removed`` (P, k) in range(n), ascending: (P, n - k)."""
+    p, k = removed.shape
+    keep = np.ones(p * n, dtype=bool)
+    keep[(removed + (np.arange(p) * n)[:, None]).ravel()] = False
+    return (np.flatnonzero(keep) % n).reshape(p, n - k)
 
 
 def _batch_eval(h: np.ndarray, kept: np.ndarray, rtol: float) -> tuple[np.ndarray, np.ndarray]:
@@ -378,7 +381,7 @@ def _ldl(a: np.ndarray, null_tol: float, pivot_min: float):
     det = np.ones(p)
     skipped = np.empty((d, p), dtype=bool)
     ambiguous = np.zeros(p, dtype=bool)
-    buf = np.empty(p)
+    buf = np.empty((d, p))
     for j in range(d):
         pj = a[j, j]
         sk = pj < null_tol
@@ -391,9 +394,9 @@ def _ldl(a: np.ndarray, null_tol: float, pivot_min: float):
         for i in range(j + 1, d):
             lij = a[i, j]
             lij *= inv  # l_ij (zero at a skipped pivot)
-            for l_ in range(j + 1, i + 1):  # Schur complement, lower triangle: A_il -= l_ij d_j l_lj
-                np.multiply(lij, dcol[l_ - j - 1], out=buf)
-                a[i, l_] -= buf
+            b = buf[:i - j]
+            np.multiply(dcol[:i - j], lij, out=b)  # Schur complement, row i: A_il -= l_ij d_j l_lj
+            a[i, j + 1:i + 1] -= b
     return inv_piv, a, det, skipped, ambiguous
 
 
@@ -460,14 +463,13 @@ def _ldl_pivoted(a: np.ndarray, rhs: np.ndarray, null_tol: float, pivot_min: flo
 def _gather2(mat: np.ndarray, rows: np.ndarray, *, full: bool = False) -> np.ndarray:
     """mat[rows_i, rows_j] for every pattern (lower triangle; both with ``full``): (d, P) -> (d, d, P)."""
     d, p = rows.shape
-    flat = mat.ravel()
-    base = rows * mat.shape[1]
+    ii, jj = np.tril_indices(d)
     out = np.empty((d, d, p))
-    for i in range(d):
-        for j in range(i + 1):
-            np.take(flat, base[i] + rows[j], out=out[i, j])
-            if full and j < i:
-                out[j, i] = out[i, j]
+    vals = np.take(mat.ravel(), (rows * mat.shape[1])[ii] + rows[jj])  # (d(d+1)/2, P)
+    flat = out.reshape(d * d, p)
+    flat[ii * d + jj] = vals
+    if full:
+        flat[jj * d + ii] = vals
     return out
 
 
@@ -869,7 +871,7 @@ def _count_k(kern: _Kernel, k: int, total: int, exact: bool, count: int, chunks,
     pats = np.concatenate(cand_pat)
     keep = _near(gd[idx], best)
     idx, pats = idx[keep], pats[keep]
-    if method == "direct":
+    if method == "direct" or kern.h.shape[0] - k > _REFINE_MAX_ROWS:
         g_ref = gd[idx]
     else:  # confirm the worst by the reference evaluation of every candidate (exact ties: first index)
         s_ref, _, g_ref = _direct(kern.h, pats, need, rtol)
