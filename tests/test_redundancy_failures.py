@@ -273,7 +273,8 @@ def test_rank_three_layout_through_the_command(tmp_path, capsys):
 
 def test_too_many_sensors_are_refused_up_front(tmp_path, capsys):
     path = tmp_path / "big.yaml"
-    rows = "\n".join(f"  - {{name: S{i}, position: [{i * 1e-5:.6f}, 0.01, 0.02], axis: [1, 0, 0]}}" for i in range(2001))
+    rows = "\n".join(f"  - {{name: S{i}, position: [{i * 1e-5:.6f}, 0.01, 0.02], axis: [1, 0, 0]}}"
+                     for i in range(2001))
     path.write_text(f"name: big\nsize: 0.035\naccelerometers:\n{rows}\n")
     assert main(["redundancy", str(path)]) == 2
     err = capsys.readouterr().err
@@ -294,7 +295,8 @@ def test_a_thousand_sensors_run_in_bounded_memory(tmp_path):
     rng = np.random.default_rng(0)
     p = rng.normal(size=(1000, 3))
     p *= 0.035 / np.linalg.norm(p, axis=1, keepdims=True)
-    rows = "\n".join(f"  - {{name: S{i}, position: {list(map(float, p[i]))}, axis: {list(map(float, rng.normal(size=3)))}}}"
+    ax = rng.normal(size=(1000, 3))
+    rows = "\n".join(f"  - {{name: S{i}, position: {list(map(float, p[i]))}, axis: {list(map(float, ax[i]))}}}"
                      for i in range(1000))
     path = tmp_path / "n1000.yaml"
     path.write_text(f"name: n1000\nsize: 0.035\naccelerometers:\n{rows}\n")

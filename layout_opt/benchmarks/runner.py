@@ -446,9 +446,9 @@ def render_table(d: dict) -> str:
     red = d["items"]["redundancy"]
     lines.append(f"6. failure analysis, {red['layout']} (N = {red['n']}, model {red['model']}), {red['patterns']} "
                  f"patterns over {red['ks']} k (CPU time; agree: {_fmt(red['agree'])}):")
-    lines.append(f"   batched {red['batched_us_per_pattern']:.3g} us/pattern, rank loop {red['loop_us_per_pattern']:.3g} "
-                 f"us/pattern: redundancy_speedup_vs_rank_loop = {_fmt(d['redundancy_speedup_vs_rank_loop'])} "
-                 f"(target {red['targets']['speedup_vs_rank_loop']:g})")
+    lines.append(f"   batched {red['batched_us_per_pattern']:.3g} us/pattern, rank loop "
+                 f"{red['loop_us_per_pattern']:.3g} us/pattern: redundancy_speedup_vs_rank_loop = "
+                 f"{_fmt(d['redundancy_speedup_vs_rank_loop'])} (target {red['targets']['speedup_vs_rank_loop']:g})")
     lines.append(f"   full report (layout-opt redundancy): N = 24 {_fmt(d['redundancy_report_s_n24'])} s, "
                  f"N = 96 {_fmt(d['redundancy_report_s_n96'])} s (target < {red['targets']['report_s_n96']:g} s)")
     return "\n".join(lines) + "\n"

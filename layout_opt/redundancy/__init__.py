@@ -51,7 +51,13 @@ from .fdi import (
     named_motion,
     simulate_fdi,
 )
-from .objectives import _symbolic_h, _symbolic_inputs, isolability_function, pair_indices, worst_single_failure_gdop_function
+from .objectives import _symbolic_h as _symbolic_h  # noqa: F401 (kept importable for the shared kernel work)
+from .objectives import _symbolic_inputs as _symbolic_inputs  # noqa: F401
+from .objectives import (
+    isolability_function,
+    pair_indices,
+    worst_single_failure_gdop_function,
+)
 from .parity import DETECT_TOL, ISOLATE_TOL, ParityAnalysis, parity_analysis, parity_basis
 from .report import (
     REFERENCE_FDI,

@@ -17,46 +17,53 @@ projected out) on the rows S.
 
 The parity criterion (no rank computation per pattern)
 ------------------------------------------------------
-Let H = U Sigma W^T (U: N x r, r = rank H) and V (N x p, p = N - r) the parity basis, so
-[U V] is orthogonal and V_F V_F^T = I_k - U_F U_F^T = P_FF (P = V V^T, rows/columns F). Then
+Let H = U Sigma W^T (U: N x r, r = rank H) and V (N x p, p = N - r) the parity basis, so [U V] is
+orthogonal and V_F V_F^T = I_k - U_F U_F^T = P_FF (P = V V^T, rows and columns F). Then
 
     rank H_S = r   <=>   V_F has full row rank k   <=>   P_FF is positive definite
                    <=>   G = U_S^T U_S = I_r - U_F^T U_F is positive definite
 
-(P_FF and G share their eigenvalues other than 1). When it holds, the row space of H_S is that of H:
-every identifiable unknown stays identifiable, and with M = H^T H (M^+ = W Sigma^-2 W^T, and the
-(f, alpha) entries of M^+ are the covariance whatever the generalised inverse) the GDOP follows from
-the k x k downdate (Woodbury)
+(P_FF and G share their eigenvalues other than 1, all in [0, 1]). When it holds, the row space of H_S
+is that of H: every identifiable unknown stays identifiable, and with M = H^T H (M^+ = W Sigma^-2 W^T;
+the (f, alpha) entries of any generalised inverse are the covariance, as they are estimable) the GDOP
+follows from the k x k downdate (Woodbury)
 
     (M - H_F^T H_F)^+ = M^+ + B_F^T P_FF^-1 B_F,      B = H^+ = W Sigma^-1 U^T  (m x N),
     GDOP_S^2 = GDOP^2 + tr(B6_F P_FF^-1 B6_F^T),       B6 = rows (f, alpha) of B,
 
-or, for k > r, from the r x r form GDOP_S^2 = tr(C6 G^-1 C6^T), C = W Sigma^-1. Whichever of k and r is
-smaller is factored (an LDL^T of the symmetric matrix, vectorised over all patterns of one k).
+or, for r < k <= p, from the r x r form GDOP_S^2 = tr(C6 G^-1 C6^T), C = W Sigma^-1: whichever of k and
+r is smaller is factored. The factorisation is an LDL^T with structural-zero pivots skipped (exact for a
+positive semi-definite matrix: a zero pivot's Schur-complement column is zero), vectorised over all
+patterns of one k (batch axis last, so every step is one contiguous vector operation), followed by
+the forward solve Y = L^-1 X^T with X = B_F or C.
 
-A pattern whose matrix is singular keeps fewer unknowns. Its identifiability is decided on the kept
-rows: with K = H_S H_S^T (N - k x N - k) and any generalised inverse K^-, H_S^T K^- H_S is the
-orthogonal projector onto the row space of H_S, so
-
-    resid_j = 1 - h_j^T K^- h_j      (h_j = column j of H_S),
-
-e_j identifiable iff resid_j < 1e-6 (as in evaluate_model); K^- comes from the same vectorised LDL^T
-with zero pivots skipped (exact for a positive semi-definite matrix). This is the only evaluation for
-k > p (fewer kept rows than the rank), where K is small.
+A pattern whose G is singular loses the unknowns' directions X z, z in null(G). For a skipped pivot s,
+z_s = L^-T e_s, and X z_s = (L^-1 X^T)^T e_s is column s of the forward solve already done: with the
+lost directions orthonormalised (Gram-Schmidt), resid_j(S) = resid_j + |P_lost e_j|^2 and e_j stays
+identifiable iff resid_j(S) < 1e-6 (evaluate_model's test). For k > p (fewer kept rows than the rank)
+the kept rows' Gram matrix K = H_S H_S^T (N - k < r) is smaller: H_S^T K^- H_S is the orthogonal
+projector onto the row space of H_S for any generalised inverse, so resid_j = 1 - h_j^T K^- h_j
+(h_j = column j of H_S), from the same LDL^T and forward solve.
 
 Numerical safety: a pivot below 1e-14 (relative) is a structural zero (the rounding floor of a Gram
-matrix is about 1e-16); a pattern with a pivot between 1e-14 and 1e-8, or whose computed
-tr(M_S^+) or GDOP is too large to certify that the direct test would agree (the SVD test counts a
-singular value above 1e-9 max(1, s_max)), is evaluated directly (SVD of H_S, the reference
-implementation, ``method="direct"``); so is the GDOP of the rare pattern that stays solvable with a
-smaller rank. The worst pattern of each k is confirmed by the direct evaluation of every pattern
-within a relative 1e-9 of the maximum (ties resolved to the first pattern in enumeration order).
+matrix is about 1e-16; the SVD test of the reference counts a singular value above
+1e-9 max(1, s_max)). G's eigenvalues lie in [0, 1], so lambda_min(G) >= det G = prod(pivots), and
+det G > 1e-16 s_max^2 / s_min^2 certifies that the reference keeps the rank (10x margin in the singular
+value); GDOP_S^2 max(1, s_max^2) < 1e8 certifies its eigenvalue test of J~. A pattern with a pivot in
+[1e-14, 1e-8) is factored again with diagonal pivoting (rank-revealing; an unpivoted elimination of a
+matrix with several null directions can leave rounding far above the structural zero); one still in
+that band, or not certified, is evaluated directly (an SVD of H_S, the reference, ``method="direct"``),
+and so is the GDOP of the rare pattern that stays solvable with a smaller rank (nuisance rank-deficient
+H). The worst pattern of each k is confirmed by the reference evaluation of every pattern within a
+relative 1e-9 of the maximum when N - k <= 64 (exact ties: the first pattern in enumeration order);
+the reported worst GDOP is then the reference's value.
 
 Enumeration and sampling
 ------------------------
 Every C(N, k) pattern is enumerated when there are at most ``max_patterns``; beyond, ``samples``
-patterns are drawn uniformly (with replacement) from a seeded generator. Work is done in chunks of
-bounded memory whatever N.
+patterns are drawn uniformly (with replacement) from a seeded generator (the k smallest of N uniform
+numbers per pattern, in any chunking the same draws). Work is done in chunks of at most 4096 patterns
+and about 8 MB per array whatever N.
 """
 
 from __future__ import annotations
@@ -858,10 +865,14 @@ def _count_k(kern: _Kernel, k: int, total: int, exact: bool, count: int, chunks,
             s_, m_, g_ = ev.solvable, ev.motion_solvable, ev.gdop
             n_direct += int(ev.direct.sum())
         solv[a:b], mot[a:b], gd[a:b] = s_, m_, g_
-        if s_.any():
+        if s_.any() and not (math.isinf(best) and cand_idx):  # an infinite worst: the first one is kept
             best = max(best, float(np.max(g_[s_])))
-            near = s_ & _near(g_, best)
-            cand_idx.append(a + np.flatnonzero(near))
+            near = np.flatnonzero(s_ & _near(g_, best))
+            if math.isinf(best):
+                near = near[:1]
+                cand_idx.clear()
+                cand_pat.clear()
+            cand_idx.append(a + near)
             cand_pat.append(removed[near])
         a = b
     assert a == count, (a, count)
@@ -871,8 +882,8 @@ def _count_k(kern: _Kernel, k: int, total: int, exact: bool, count: int, chunks,
     pats = np.concatenate(cand_pat)
     keep = _near(gd[idx], best)
     idx, pats = idx[keep], pats[keep]
-    if method == "direct" or kern.h.shape[0] - k > _REFINE_MAX_ROWS:
-        g_ref = gd[idx]
+    if method == "direct" or math.isinf(best) or kern.h.shape[0] - k > _REFINE_MAX_ROWS:
+        g_ref = gd[idx]  # (an infinite worst: every candidate ties, the first is taken)
     else:  # confirm the worst by the reference evaluation of every candidate (exact ties: first index)
         s_ref, _, g_ref = _direct(kern.h, pats, need, rtol)
         g_ref = np.where(s_ref, g_ref, -np.inf)

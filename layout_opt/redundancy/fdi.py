@@ -24,8 +24,8 @@ from scipy import stats
 
 from ..model import DEFAULT_RTOL, Layout, decoder, specific_force_field
 from ..model.indices import G0
-from .parity import DETECT_TOL, _spec, parity_analysis
 from .failures import remove_sensors
+from .parity import DETECT_TOL, _spec, parity_analysis
 
 __all__ = [
     "FDI_LIMIT",
