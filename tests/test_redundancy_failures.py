@@ -366,3 +366,24 @@ def test_motion_is_the_paper_excitation_with_standard_gravity():
     np.testing.assert_allclose(f, ref.specific_force, atol=1e-12)
     np.testing.assert_allclose(alpha, ref.angular_acceleration, atol=1e-12)
     np.testing.assert_allclose(w, ref.angular_velocity, atol=1e-12)
+
+
+def test_command_flags_for_the_failure_table(capsys):
+    paper = str(ROOT / "problems" / "layouts" / "paper-spherical-12.yaml")
+    assert main(["redundancy", paper, "--model", "6", "--k-max", "2", "--max-patterns", "20",
+                 "--failure-samples", "30", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert [(c["k"], c["evaluated"], c["exact"]) for c in d["failures"]] == [(1, 12, True), (2, 30, False)]
+    assert d["patterns"]["samples_per_k"] == 30 and d["tolerates"] == 1
+    for argv, message in ((["--failure-samples", "0"], "--failure-samples: expected an integer >= 1, got 0"),
+                          (["--k-max", "12"], "--k-max: expected at most N - 1 = 11, got 12")):
+        assert main(["redundancy", paper, *argv]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and message in err
+
+
+def test_patterns_are_validated():
+    paper = load_layout(ROOT / "problems" / "layouts" / "paper-spherical-12.yaml")
+    for bad in ([[1, 1]], [[0, 12]], [[-1, 2]], [list(range(12))]):
+        with pytest.raises(ValueError):
+            evaluate_patterns(paper, "6", bad)

@@ -103,7 +103,7 @@ MIN_SAMPLES = 200  # ... but at least this many patterns per sampled k
 METHODS = ("parity", "direct")
 
 _NULL_TOL = 1e-14  # relative pivot of a Gram matrix counted as a structural zero
-_PIVOT_MIN = 1e-8  # relative pivots in [_NULL_TOL, _PIVOT_MIN) are not trusted: direct evaluation
+_PIVOT_MIN = 1e-8  # relative pivots in [_NULL_TOL, _PIVOT_MIN) are not trusted: pivoted re-run, then the reference
 _CERT = 1e-16  # det G > _CERT max(1, s_max^2) / s_min^2 certifies the SVD test's rank of H_S (10x margin in s)
 _GDOP2_MAX = 1e8  # GDOP_S^2 max(1, s_max^2) below this certifies the eigenvalue test of J~ (10x margin)
 _REFINE_RTOL = 1e-9  # worst-pattern candidates: GDOP within this relative distance of the maximum
@@ -730,6 +730,8 @@ def evaluate_patterns(layout: Layout, model: str, removed, *, method: str = "par
         raise ValueError(f"removed must be a (P, k) array of sensor indices in 0..{layout.n - 1}")
     if removed.shape[1] >= layout.n:
         raise ValueError(f"cannot remove k = {removed.shape[1]} of N = {layout.n} sensors")
+    if removed.shape[1] > 1 and np.any(np.diff(np.sort(removed, axis=1), axis=1) == 0):
+        raise ValueError("a pattern names the same sensor twice")
     h = observation_matrix(layout, spec.name)
     kern = _kernel(h, rtol)
     if method == "direct":
