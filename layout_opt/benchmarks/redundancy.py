@@ -124,7 +124,7 @@ def run_redundancy_benchmark(*, quick: bool = False, stride: int | None = None, 
     Parameters
     ----------
     quick : bool
-        Every 20th pattern of each k (default stride; full: every pattern, about 1.36 million), one repeat.
+        Every 10th pattern of each k (default stride; full: every pattern, about 1.36 million).
     stride : int, optional
         Use every ``stride``-th pattern of each k.
     repeats : int, optional
@@ -134,7 +134,7 @@ def run_redundancy_benchmark(*, quick: bool = False, stride: int | None = None, 
         Also time the whole report (:func:`~layout_opt.redundancy.analyse`) of the N = 24 and N = 96
         layouts (else those figures are None).
     """
-    stride = stride or (20 if quick else 1)
+    stride = stride or (10 if quick else 1)
     report_repeats = repeats or (1 if quick else 3)
     repeats = repeats or 3
     cube = cube_triads()
