@@ -287,9 +287,9 @@ def test_cli_export_missing_file_and_bad_csv(tmp_path, capsys):
 
 # -- the HTML view without a browser ------------------------------------------------------------------
 def test_html_view_is_self_contained_and_free_of_matplotlib():
-    from layout_opt.plots.html3d import layout_html
+    from layout_opt.export.html3d import layout_html
 
-    src = (ROOT / "layout_opt" / "plots" / "html3d.py").read_text()
+    src = (ROOT / "layout_opt" / "export" / "html3d.py").read_text()
     imported = {a.name.split(".")[0] for n in ast.walk(ast.parse(src)) if isinstance(n, ast.Import) for a in n.names}
     imported |= {(n.module or "").split(".")[0] for n in ast.walk(ast.parse(src)) if isinstance(n, ast.ImportFrom)}
     assert "matplotlib" not in imported

@@ -16,7 +16,7 @@ from PIL import Image
 from scipy import ndimage
 
 from layout_opt.config.layout_file import load_layout
-from layout_opt.plots.html3d import SENSOR_RGB, layout_html
+from layout_opt.export.html3d import SENSOR_RGB, layout_html
 
 HERE = Path(__file__).resolve().parent
 PAPER = HERE.parent / "problems" / "layouts" / "paper-spherical-12.yaml"

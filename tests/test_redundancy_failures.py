@@ -265,7 +265,8 @@ def test_rank_three_layout_through_the_command(tmp_path, capsys):
     assert main(["redundancy", str(path), "--model", "6"]) == 0
     out = capsys.readouterr().out
     lines = out.splitlines()
-    assert lines[0].startswith("decoding with model 6") and "does NOT identify (f, alpha)" in lines[2]  # first after the name
+    # the first line after the model choice and the name
+    assert lines[0].startswith("decoding with model 6") and "does NOT identify (f, alpha)" in lines[2]
     assert "tolerates any" not in out and "tolerates no failure" in out
     assert main(["redundancy", str(path), "--model", "6", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)

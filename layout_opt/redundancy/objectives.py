@@ -11,6 +11,7 @@ import itertools
 
 import numpy as np
 
+from ..model import kernel
 from .parity import _spec
 
 __all__ = ["pair_indices", "worst_single_failure_gdop_function", "isolability_function"]
@@ -22,28 +23,12 @@ def pair_indices(n: int) -> np.ndarray:
 
 
 def _symbolic_h(ca, r, u, a, model: str):
-    """Scaled observation matrix H (N x m) of ``model`` in CasADi SX (axes normalised here)."""
-    n = r.shape[0]
-    un = u / ca.repmat(ca.sqrt(ca.sum2(u**2)), 1, 3)
-    cols = [un]
-    lever = ca.horzcat(
-        r[:, 1] * un[:, 2] - r[:, 2] * un[:, 1],
-        r[:, 2] * un[:, 0] - r[:, 0] * un[:, 2],
-        r[:, 0] * un[:, 1] - r[:, 1] * un[:, 0],
-    )
-    cols.append(lever / a)
-    ur = ca.sum2(un * r)
-    squares = [(un[:, j] * r[:, j] - ur) / a for j in range(3)]
-    products = [(un[:, j] * r[:, k] + un[:, k] * r[:, j]) / a for j, k in ((0, 1), (0, 2), (1, 2))]
-    if model == "9":
-        cols += products
-    elif model == "11":
-        cols += squares[:2] + products
-    elif model == "12":
-        cols += squares + products
-    h = ca.horzcat(*cols)
-    assert h.shape[0] == n
-    return h
+    """Scaled observation matrix H (N x m) of ``model`` in CasADi SX (axes normalised here): the kernel's
+    columns [U, (r x U) / a, Q(r, U) / a] (:mod:`layout_opt.model.kernel`)."""
+    un = kernel.unit_rows(u)
+    q = kernel.nuisance_columns_of(r, un, model)
+    cols = [un, kernel.lever_columns(r, un) / a] + ([q / a] if q is not None else [])
+    return ca.horzcat(*cols)
 
 
 def _symbolic_inputs(ca, n: int, model: str, beta: float, purpose: str):

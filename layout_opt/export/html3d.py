@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ..export import mount_of, parts_of
+from . import mount_of, parts_of
 
 __all__ = ["layout_html", "SENSOR_RGB", "AXIS_RGB"]
 

@@ -36,8 +36,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .model import MODELS, Layout, decoder, evaluate, evaluate_model
+from ..errors import InputError
+from ..model import MODELS, Layout, decoder, evaluate, evaluate_model
 
 __all__ = [
     "FORMATS",
@@ -289,7 +289,7 @@ def _inline_yaml(value: Any) -> str:
     where a string holds a line break)."""
     import yaml
 
-    from .io import to_jsonable
+    from ..io import to_jsonable
 
     value = to_jsonable(value)
     text = yaml.safe_dump(value, default_flow_style=True, width=math.inf, allow_unicode=True, sort_keys=False)
@@ -362,8 +362,8 @@ def layout_json_text(layout: Layout, *, model: str | None = None) -> str:
 
     It loads back as a layout (the ``evaluation`` key is output and is not read back).
     """
-    from .io import to_jsonable
-    from .report import evaluation_dict
+    from ..io import to_jsonable
+    from ..report import evaluation_dict
 
     mdl, note = design_model(layout, model)
     data = layout_mapping(layout)
@@ -579,7 +579,7 @@ def export_content(layout: Layout, fmt: str, *, model: str | None = None, placem
     if fmt == "placement":
         return placement_text(layout, fmt=placement)
     if fmt == "html":
-        from .plots.html3d import layout_html
+        from .html3d import layout_html
 
         return layout_html(layout)
     raise ValueError(f"unknown export format {fmt!r}; expected one of {', '.join(FORMATS)}")
@@ -589,7 +589,7 @@ def write_export_file(path: str | Path, content: str | bytes) -> Path:
     """Write ``content`` to ``path`` atomically (temporary file in the same directory, ``os.replace``)."""
     p = Path(path)
     if isinstance(content, str):
-        from .io import atomic_write_text
+        from ..io import atomic_write_text
 
         atomic_write_text(p, content)
         return p
