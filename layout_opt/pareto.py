@@ -27,9 +27,15 @@ front is non-convex), keeping the best feasible end point. A weighted-sum pass (
 on the normalised squared terms) adds points and warm starts. Finally only the non-dominated points are
 kept (:func:`non_dominated`).
 
-The bound of each epsilon constraint is a parameter of one compiled IPOPT solver per front
-(CasADi ``ubg``), so a front compiles once; this module therefore calls ``casadi.nlpsol`` itself
-rather than the optimiser's adapter, whose constraint bound is fixed at 0.
+Solvers. The weights and the epsilon bounds are parameters p of one compiled problem per front
+(:func:`layout_opt.symbolic.compile_problem` with ``weights=`` and ``bounds=``: rows T - p <= 0, a
+bound +inf drops its row), so a front compiles once; every point is solved through the solver registry
+(``get_solver(name).solve(..., params=p)``, :mod:`layout_opt.optimize.solvers`), with IPOPT by default
+and any registered solver that supports constraints (NLopt's SLSQP, MMA, ...) as the problem file's
+``solver:`` choice. With IPOPT the fronts turn off its bound relaxation (``bound_relax_factor 0``,
+``constr_viol_tol 1e-12``: an epsilon bound must hold as given) unless the file sets them. A point is
+kept when it satisfies the registry's feasibility rule (each row within 1e-7 of its own scale: an
+epsilon bound relative to eps^2).
 """
 
 from __future__ import annotations
@@ -60,14 +66,8 @@ TERMS: dict[str, str] = {
 SWEEPS: dict[str, str] = {"n": "number of accelerometers N", "size": "sphere radius a [m]"}
 SWEEP_ONLY: dict[str, str] = {"angular_error": "angular-acceleration error RMS [rad/s^2] (size sweep only)"}
 
-_IPOPT_STATUS = {
-    "Solve_Succeeded": "converged",
-    "Solved_To_Acceptable_Level": "converged",
-    "Maximum_Iterations_Exceeded": "max_iterations",
-    "Maximum_CpuTime_Exceeded": "max_iterations",
-    "Infeasible_Problem_Detected": "infeasible",
-}
-FEAS_TOL = 1e-7  # relative violation of an epsilon bound (T2 / eps^2 - 1) counted as feasible
+# IPOPT options of the epsilon-constraint solves unless the problem file sets them
+_FRONT_IPOPT = {"bound_relax_factor": 0.0, "constr_viol_tol": 1e-12}
 
 
 @dataclass(frozen=True)
@@ -264,60 +264,84 @@ def term_values(problem: DesignProblem, layout: Layout, setup=None) -> dict[str,
 
 
 # -- one compiled scalarised problem per front --------------------------------------------------------
+@dataclass(frozen=True)
+class _Terms:
+    """The term expressions of a front for :func:`layout_opt.symbolic.compile_problem` (hashable).
+
+    ``term_expressions`` for the TERMS; ``angular_error`` (the size sweep's objective, needs ``sigma``):
+    E|e_alpha|^2 [(rad/s^2)^2] = (sigma^2 w_gdop^2 + a^2 mse_angular) / a^2 with the fixed installation
+    errors of the sensitivity setup (sensitivity_function).
+    """
+
+    problem: DesignProblem
+    setup: Any = None
+    sigma: float | None = None
+
+    def __call__(self, x, u, names) -> dict[str, Any]:
+        plain = [k for k in names if k != "angular_error"]
+        out = term_expressions(self.problem, x, u, plain, self.setup) if plain else {}
+        if "angular_error" in names:
+            from .sensitivity import sensitivity_function
+
+            if self.setup is None:
+                raise ValueError("the size sweep needs the problem's sensitivity: section (installation errors)")
+            a = self.problem.size
+            tr = index_traces(x, u, self.problem.compiled_model)
+            _, ang_a2 = sensitivity_function(self.problem.n, a, self.setup.model, self.setup)(x * a, u)
+            out["angular_error"] = (float(self.sigma) ** 2 * tr["w_gdop"] + ang_a2) / a**2
+        return out
+
+
 class _Scalarised:
-    """min sum_k w_k T_k(theta) s.t. T_c(theta) <= ubg_c (bounds passed at solve time) and the
-    problem's own constraints (T - max^2 <= 0), as one IPOPT solver with weights as parameters."""
+    """min sum_k w_k T_k(theta) s.t. T_c(theta) <= b_c and the problem's own constraints (T - max^2 <= 0,
+    isolability, mounting), compiled once with the weights w and the bounds b as parameters and solved
+    through the solver registry (any solver that supports constraints)."""
 
     def __init__(self, problem: DesignProblem, names: tuple[str, ...], cons: tuple[str, ...], setup,
-                 options: dict):
-        import casadi as ca
+                 options: dict, *, solver: str = "ipopt", seed: int = 0, sigma: float | None = None,
+                 front_options: bool = True):
+        from .optimize.solvers import check_options, get_solver
+        from .symbolic import compile_problem
 
         self.problem = problem
-        self.param = _one_piece(problem).param
-        self.names = names
-        self.cons = cons
-        theta = ca.SX.sym("theta", self.param.n_params)
-        w = ca.SX.sym("w", len(names))
-        x, u = self.param.symbolic(theta)
-        used = set(names) | set(cons) | {k for k, _ in problem.constraints}
-        tr = term_expressions(problem, x, u, sorted(used), setup)
-        f = sum((w[i] * tr[k] for i, k in enumerate(names)), ca.SX(0))
-        g = [tr[k] for k in cons] + [tr[k] - m**2 for k, m in problem.constraints]
-        self.n_g = len(g)
-        self.n_own = len(problem.constraints)
-        nlp = {"x": theta, "p": w, "f": f, "g": ca.vertcat(*g) if g else ca.SX(0, 1)}
-        opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-                "ipopt.max_iter": int(options.get("max_iter", 500)), "ipopt.tol": float(options.get("tol", 1e-10)),
-                # IPOPT relaxes bounds by 1e-8 relative by default: an epsilon bound must hold as given
-                "ipopt.bound_relax_factor": 0.0, "ipopt.constr_viol_tol": 1e-12}
-        self.solver = ca.nlpsol("pareto", "ipopt", nlp, opts)
-        self.terms = ca.Function("terms", [theta], [ca.vertcat(*[tr[k] for k in sorted(used)])])
-        self.term_names = tuple(sorted(used))
+        piece = _one_piece(problem)
+        self.param = piece.param
+        self.names = tuple(names)
+        self.cons = tuple(cons)
+        self.compiled = compile_problem(self.param, problem.compiled_model, (), problem.constraints, problem.extras,
+                                        weights=self.names, bounds=self.cons,
+                                        builder=_Terms(problem, setup, sigma))
+        opts = dict(options or {})
+        if solver == "ipopt" and front_options:
+            opts = {**_FRONT_IPOPT, **opts}
+        self.solver = solver
+        self.info = get_solver(solver)
+        self.options = check_options(solver, opts, n_constraints=self.compiled.n_cons)
+        self.seed = int(seed)
+        self.term_names = self.compiled.term_names
+
+    def params(self, weights, ubg) -> np.ndarray:
+        """p = (weights, bounds on the squared terms; +inf: no bound)."""
+        return np.concatenate([np.asarray(weights, float), np.asarray(ubg, float)])
 
     def term_at(self, theta) -> dict[str, float]:
-        v = np.asarray(self.terms(theta), dtype=float).ravel()
-        return dict(zip(self.term_names, v, strict=True))
+        return self.compiled.term_values(theta)
+
+    def value(self, theta) -> float:
+        """The (single) objective term at theta (the size sweep's E|e_alpha|^2)."""
+        return self.compiled.term_values(theta)[self.names[0]]
 
     def solve(self, x0, weights, ubg) -> tuple[np.ndarray, str, str]:
         lb, ub = self.param.bounds()
-        kw: dict[str, Any] = {"x0": x0, "p": np.asarray(weights, float), "lbx": lb, "ubx": ub}
-        if self.n_g:
-            kw["lbg"] = -np.inf
-            kw["ubg"] = np.concatenate([np.asarray(ubg, float), np.zeros(self.n_own)])
-        try:
-            sol = self.solver(**kw)
-        except RuntimeError as exc:
-            return np.asarray(x0, float), "solver_error", f"IPOPT: {exc}".splitlines()[0]
-        msg = str(self.solver.stats().get("return_status", "unknown"))
-        x = np.clip(np.asarray(sol["x"], dtype=float).ravel(), lb, ub)
-        return self.param.normalise(x), _IPOPT_STATUS.get(msg, "solver_error"), f"IPOPT: {msg}"
+        res = self.info.solve(self.compiled, x0, lb, ub, options=self.options, seed=self.seed,
+                              params=self.params(weights, ubg))
+        return self.param.normalise(np.asarray(res.x)), res.status, res.message
 
     def feasible(self, theta, ubg) -> bool:
-        t = self.term_at(theta)
-        for k, b in zip(self.cons, ubg, strict=True):
-            if not t[k] <= b * (1 + FEAS_TOL):
-                return False
-        return all(t[k] <= m**2 * (1 + FEAS_TOL) for k, m in self.problem.constraints)
+        from .optimize.solvers import is_feasible
+
+        weights = np.ones(len(self.names))
+        return is_feasible(self.compiled, theta, self.params(weights, ubg))
 
 
 def _one_piece(problem: DesignProblem):
@@ -353,23 +377,25 @@ def _point(problem, sc, theta, setup, method, bound, status, msg, t0, objectives
 
 
 def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options: dict | None = None,
-                extra_starts: tuple[Layout, ...] = ()) -> ParetoResult:
+                extra_starts: tuple[Layout, ...] = (), solver: str = "ipopt") -> ParetoResult:
     """Epsilon-constraint front of two terms (module docstring). ``setup``: the sensitivity setup.
 
     ``extra_starts``: layouts (e.g. the reference layouts) on the problem's mount, used as additional
     starts of both anchors and of every epsilon point; those that do not fit the mount are skipped.
+    ``solver``: a registered solver (:data:`layout_opt.optimize.SOLVERS`) supporting constraints (a sweep
+    over ``n`` or ``size`` has none); ``options`` its options.
     """
     if spec.sweep:
-        return sweep_front(problem, spec, setup=setup, options=options)
+        return sweep_front(problem, spec, setup=setup, options=options, solver=solver)
     if len(spec.objectives) == 3:
-        return _trace3(problem, spec, setup=setup, options=options, extra_starts=extra_starts)
+        return _trace3(problem, spec, setup=setup, options=options, extra_starts=extra_starts, solver=solver)
     _one_piece(problem)  # ValueError for several pieces (model 9, cube, symmetry)
     t_start = time.perf_counter()
     f1, f2 = spec.objectives
     opts = dict(options or {})
-    sc_a = _Scalarised(problem, (f1, f2), (f1, f2), setup, opts)  # weights and both bounds free
+    sc_a = _Scalarised(problem, (f1, f2), (f1, f2), setup, opts, solver=solver, seed=spec.seed)  # w, b free
     rng = np.random.default_rng(spec.seed)
-    big = 1e30
+    big = math.inf  # no bound
 
     fixed = []
     for lay in extra_starts:
@@ -461,7 +487,8 @@ def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
                         computed=tuple(computed), time_s=time.perf_counter() - t_start, notes=tuple(notes))
 
 
-def _trace3(problem: DesignProblem, spec: FrontSpec, *, setup, options, extra_starts) -> ParetoResult:
+def _trace3(problem: DesignProblem, spec: FrontSpec, *, setup, options, extra_starts, solver: str = "ipopt"
+            ) -> ParetoResult:
     """Three objectives: minimise f1 subject to f2 <= e2, f3 <= e3 on a grid between the anchors' values.
 
     Anchors minimise each term alone (multi-start); each of f2, f3 gets k = ceil(sqrt(points)) bounds
@@ -472,9 +499,9 @@ def _trace3(problem: DesignProblem, spec: FrontSpec, *, setup, options, extra_st
     t_start = time.perf_counter()
     f1, f2, f3 = spec.objectives
     _one_piece(problem)
-    sc = _Scalarised(problem, (f1, f2, f3), (f1, f2, f3), setup, dict(options or {}))
+    sc = _Scalarised(problem, (f1, f2, f3), (f1, f2, f3), setup, dict(options or {}), solver=solver, seed=spec.seed)
     rng = np.random.default_rng(spec.seed)
-    big = 1e30
+    big = math.inf  # no bound
     fixed = []
     for lay in extra_starts:
         try:
@@ -522,8 +549,8 @@ def _trace3(problem: DesignProblem, spec: FrontSpec, *, setup, options, extra_st
                         computed=tuple(computed), time_s=time.perf_counter() - t_start, notes=tuple(notes))
 
 
-def sweep_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options: dict | None = None
-                ) -> ParetoResult:
+def sweep_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options: dict | None = None,
+                solver: str = "ipopt") -> ParetoResult:
     """A front against a design variable: for each value of ``n`` or ``size``, minimise the term.
 
     ``n``: the problem with N = value (multi-start), minimising the term (GDOP vs cost).
@@ -546,9 +573,10 @@ def sweep_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
             prob = dataclasses.replace(problem, n=int(val))
         else:
             prob = dataclasses.replace(problem, size=float(val))
-        sc = _Scalarised(prob, (term,), (), setup, opts) if var == "n" else None
-        if var == "size":
-            sc = _SizeObjective(prob, setup, spec.noise_sigma, opts)
+        if var == "n":
+            sc = _Scalarised(prob, (term,), (), setup, opts, solver=solver, seed=spec.seed)
+        else:
+            sc = _SizeObjective(prob, setup, spec.noise_sigma, opts, solver=solver, seed=spec.seed)
         starts = [sc.param.random(rng) for _ in range(max(1, spec.starts))]
         if prev is not None and var == "size":
             starts.insert(0, prev)  # same parameterisation shape: warm start from the neighbour
@@ -590,30 +618,9 @@ def angular_error(layout: Layout, setup, sigma: float, *, model: str = "6") -> f
 class _SizeObjective(_Scalarised):
     """E|e_alpha|^2 [(rad/s^2)^2] = sigma^2 w_gdop^2 / a^2 + mse_angular (sensitivity_function, fixed errors)."""
 
-    def __init__(self, problem: DesignProblem, setup, sigma: float, options: dict):
-        import casadi as ca
-
-        from .sensitivity import sensitivity_function
-
+    def __init__(self, problem: DesignProblem, setup, sigma: float, options: dict, *, solver: str = "ipopt",
+                 seed: int = 0):
         if setup is None:
             raise ValueError("the size sweep needs the problem's sensitivity: section (installation errors)")
-        self.problem = problem
-        self.param = _one_piece(problem).param
-        self.names = ("angular_error",)
-        self.cons = ()
-        self.n_g = 0
-        self.n_own = 0
-        theta = ca.SX.sym("theta", self.param.n_params)
-        w = ca.SX.sym("w", 1)
-        x, u = self.param.symbolic(theta)
-        a = problem.size
-        tr = index_traces(x, u, problem.compiled_model)
-        _, ang_a2 = sensitivity_function(problem.n, a, setup.model, setup)(x * a, u)
-        f = (sigma**2 * tr["w_gdop"] + ang_a2) / a**2
-        nlp = {"x": theta, "p": w, "f": w[0] * f, "g": ca.SX(0, 1)}
-        opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-                "ipopt.max_iter": int(options.get("max_iter", 500)), "ipopt.tol": float(options.get("tol", 1e-10))}
-        self.solver = ca.nlpsol("pareto_size", "ipopt", nlp, opts)
-        self.terms = ca.Function("terms", [theta], [f])
-        self.term_names = ("angular_error",)
-        self.value = ca.Function("value", [theta], [f])
+        super().__init__(problem, ("angular_error",), (), setup, options, solver=solver, seed=seed, sigma=sigma,
+                         front_options=False)

@@ -32,6 +32,7 @@ import concurrent.futures as cf
 import itertools
 import math
 import multiprocessing
+import signal
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
@@ -42,6 +43,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from .config.common import read_yaml_mapping, validate_model
 from .errors import InputError
+from .optimize import interrupt
 
 __all__ = ["SweepSpec", "SweepRow", "SweepResult", "load_sweep", "sweep_from_mapping", "run_sweep", "run_task"]
 
@@ -183,6 +185,8 @@ def run_task(task: SweepTask) -> SweepRow:
     t0 = time.perf_counter()
     res = optimize(task.problem, solver=task.solver, options=task.options or None, starts=task.starts,
                    seed=task.seed, workers=1)
+    if res.partial:  # a stop signal (or Ctrl-C) cut the problem's multi-start short: stop the sweep too
+        raise interrupt.Interrupted(interrupt.requested() or signal.SIGINT)
     prob = task.problem
     inf = math.inf
     best = res.best
@@ -234,13 +238,17 @@ def run_sweep(spec: SweepSpec, *, workers: int = 1, executor: cf.Executor | None
     kind = "inline"
     if executor is None and workers == 1:
         for task in spec.tasks:
+            interrupt.check()
             rows.append(run_task(task))
             if progress:
                 progress(len(rows), len(spec.tasks), rows[-1])
     else:
         own = executor is None
-        ex = executor or cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+        with interrupt.deferred():  # workers ignore SIGINT; SIGTERM from the parent ends them at once
+            ex = executor or cf.ProcessPoolExecutor(max_workers=workers, initializer=interrupt.worker_init,
+                                                    mp_context=multiprocessing.get_context("spawn"))
         kind = f"process pool ({workers} workers)" if own else type(ex).__name__
+        futures: list[cf.Future] = []
         try:
             futures = [ex.submit(run_task, t) for t in order]
             for fut in cf.as_completed(futures):
@@ -248,16 +256,30 @@ def run_sweep(spec: SweepSpec, *, workers: int = 1, executor: cf.Executor | None
                 if progress:
                     progress(len(rows), len(spec.tasks), rows[-1])
         except KeyboardInterrupt:
-            for f in futures:
-                f.cancel()
+            with interrupt.deferred(raise_on_exit=False):
+                for f in futures:
+                    f.cancel()
+                if own:
+                    _terminate_workers(ex)
             raise
         finally:
             if own:
-                ex.shutdown(wait=True, cancel_futures=True)
+                with interrupt.deferred(raise_on_exit=False):
+                    ex.shutdown(wait=True, cancel_futures=True)
     rows.sort(key=lambda r: r.index)
     return SweepResult(name=spec.name, description=spec.description, rows=tuple(rows),
                        workers=1 if executor is None and workers == 1 else workers, executor=kind,
                        time_s=time.perf_counter() - t0)
+
+
+def _terminate_workers(ex: cf.ProcessPoolExecutor) -> None:
+    """End the pool's worker processes now (a running task is not waited for): SIGTERM, then join."""
+    procs = list((getattr(ex, "_processes", None) or {}).values())
+    for p in procs:
+        if p.is_alive():
+            p.terminate()
+    for p in procs:
+        p.join(timeout=5)
 
 
 # -- tables ------------------------------------------------------------------------------------------------

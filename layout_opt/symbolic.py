@@ -26,13 +26,14 @@ squared-rate columns sum to zero) is resolved before compiling (see :mod:`layout
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 __all__ = ["INDEX_NAMES", "EXTRA_TERMS", "TERM_NAMES", "index_traces", "extra_term_traces", "CompiledProblem",
-           "compile_problem"]
+           "ConstraintRow", "compile_problem"]
 
 INDEX_NAMES = ("p_gdop", "w_gdop", "gdop")
 # Terms beyond the GDOP indices, each a squared "index" T whose square root is reported:
@@ -43,6 +44,8 @@ INDEX_NAMES = ("p_gdop", "w_gdop", "gdop")
 #                        (layout_opt.redundancy.worst_single_failure_gdop_function, Sherman-Morrison)
 EXTRA_TERMS = ("sensitivity", "worst_failure_gdop")
 TERM_NAMES = INDEX_NAMES + EXTRA_TERMS
+# the unit of a term's reported value (sqrt T) where it is not a dimensionless index
+TERM_UNITS = {"sensitivity": " m/s^2", "angular_error": " rad/s^2"}
 
 
 def _cross(a, b):
@@ -129,23 +132,108 @@ def isolability_constraints(x, u, model: str, size: float, min_angle_deg: float,
 
 
 @dataclass(frozen=True)
+class ConstraintRow:
+    """One row c_i(theta, p) <= 0 of a compiled problem: what it bounds, its scale, its unit.
+
+    The feasibility rule (:func:`layout_opt.optimize.solvers.max_scaled_violation`) is
+    c_i <= FEAS_TOL * scale_i, each row measured against its own size:
+
+    ============== ================================ ============================================
+    kind           c                                scale
+    ============== ================================ ============================================
+    index          T - max^2 (T a squared term)     max^2 (relative to its bound)
+    bound          T - p_k (a parametric bound)     p_k (relative to its bound)
+    min_separation ((d / a)^2 - |x_k - x_l|^2)      2 d / a: the rule reads "closer than d by at
+                                                    most FEAS_TOL * a [m]" (relative to the mount)
+    keep_out       x.n - cos(beta) |x|               1: (r.n - cos(beta)|r|) <= FEAS_TOL * a [m]
+    isolability    cos^2(angle) - cos^2(min angle)  1 (a cosine squared)
+    detectability  min - P_ii                       1 (a projector diagonal, in [0, 1])
+    ============== ================================ ============================================
+
+    Attributes
+    ----------
+    kind : str
+        One of the kinds above.
+    label : str
+        What the row says, e.g. ``gdop <= 1.3``, ``units 2 and 5 at least 0.01 m apart``.
+    scale : float
+        The row's size (> 0); for ``bound`` rows the bound p_k itself (see :meth:`scale_at`).
+    data : tuple
+        What :meth:`violation_text` needs: (max,) for index, (d, a) for min_separation, (a,) for keep_out,
+        (min angle deg,) for isolability, () otherwise; index and bound rows end with the term's name.
+    param : int
+        Index into p of a ``bound`` row's bound (-1 otherwise).
+    """
+
+    kind: str
+    label: str
+    scale: float
+    data: tuple = ()
+    param: int = -1
+
+    def scale_at(self, p: np.ndarray) -> float:
+        if self.param >= 0:
+            return max(abs(float(p[self.param])), 1e-300)
+        return self.scale
+
+    def violation_text(self, c: float, p: np.ndarray | None = None) -> str:
+        """``c > 0`` in the row's own unit: the index excess, metres, degrees."""
+        import math as _m
+
+        if self.kind in ("index", "bound"):
+            cap = float(self.data[0]) if self.kind == "index" else _m.sqrt(max(float(p[self.param]), 0.0))
+            unit = TERM_UNITS.get(self.data[-1], "")
+            return f"{self.label}: {_m.sqrt(cap**2 + c) - cap:.3g}{unit} over the bound"
+        if self.kind == "min_separation":
+            d, a = self.data
+            achieved = _m.sqrt(max(d * d - c * a * a, 0.0))
+            return f"{self.label}: {d - achieved:.3g} m too close"
+        if self.kind == "keep_out":
+            return f"{self.label}: r.n - cos(beta)|r| = {c * self.data[0]:.3g} m"
+        if self.kind == "isolability":
+            lo = float(self.data[0])
+            cos2 = min(max(_m.cos(_m.radians(lo)) ** 2 + c, 0.0), 1.0)
+            return f"{self.label}: smallest angle {lo - _m.degrees(_m.acos(_m.sqrt(cos2))):.3g} deg too small"
+        return f"{self.label}: {c:.3g} below (dimensionless)"
+
+
+@dataclass(frozen=True)
 class CompiledProblem:
     """Compiled CasADi functions of one (parameterisation, model, objective, constraints).
+
+    The problem may have parameters p (``n_p`` of them, named ``p_names``): weights of objective terms
+    and bounds of parametric constraint rows, so one compiled problem serves a whole Pareto front.
+    Every function takes (theta, p); the methods accept ``params=None`` for the defaults
+    ``p_default`` (p is empty for an ordinary design problem).
 
     Attributes
     ----------
     n_params : int
+        Length of theta.
     fg : casadi.Function
-        theta -> (objective, gradient (n_params,)).
+        (theta, p) -> (objective, gradient (n_params,)).
     hess : casadi.Function (property)
-        theta -> Hessian of the objective (n_params x n_params), built on first use.
+        (theta, p) -> Hessian of the objective (n_params x n_params), built on first use.
     cons : casadi.Function or None
-        theta -> (c (m,), dc/dtheta (m x n_params)); feasible where c <= 0.
+        (theta, p) -> (c (m,), dc/dtheta (m x n_params)); feasible where c <= 0.
     traces : casadi.Function
         theta -> the three squared indices (p_gdop^2, w_gdop^2, gdop^2).
     nlp : dict
-        {"x", "f", "g"} SX expressions for ``casadi.nlpsol``.
+        {"x", "p", "f", "g"} SX expressions for ``casadi.nlpsol``, with g <= :meth:`nlp_upper` (p): c = g - u(p).
+        A parametric bound enters as the row's upper bound (g = T, u = p_k) rather than as T - p_k in g,
+        so IPOPT solves exactly the problem it solved before bounds were parameters (its iterates on
+        T - p differ by round-off, which a creeping front amplifies).
     n_cons : int
+    rows : tuple of ConstraintRow
+        One per row of c: kind, label, scale (the feasibility rule), unit.
+    n_p : int
+    p_names : tuple of str
+        ``weight <term>`` and ``bound <term>`` (bounds on the squared term T).
+    p_default : tuple of float
+        Weights 1, bounds +inf (no bound).
+    terms : casadi.Function
+        theta -> every term T (squared index) used, in the order of ``term_names``.
+    term_names : tuple of str
     """
 
     n_params: int
@@ -155,35 +243,91 @@ class CompiledProblem:
     qtq_eig: Any
     nlp: dict
     n_cons: int
+    rows: tuple = ()
+    n_p: int = 0
+    p_names: tuple = ()
+    p_default: tuple = ()
+    terms: Any = None
+    term_names: tuple = ()
     solvers: dict = field(default_factory=dict, compare=False, repr=False)  # adapters' per-problem cache
 
-    def value(self, theta: np.ndarray) -> float:
-        return float(self.fg(theta)[0])
+    # -- parameters --------------------------------------------------------------------------------
+    def params(self, params=None) -> np.ndarray:
+        """p as a float array (the defaults for None); ValueError for a wrong length."""
+        p = np.asarray(self.p_default if params is None else params, dtype=float).ravel()
+        if p.shape != (self.n_p,):
+            raise ValueError(f"expected {self.n_p} parameters ({', '.join(self.p_names) or 'none'}), got {p.size}")
+        return p
 
-    def value_grad(self, theta: np.ndarray) -> tuple[float, np.ndarray]:
-        f, g = self.fg(theta)
+    def bound_rows(self, params=None) -> tuple[np.ndarray, np.ndarray]:
+        """(p to evaluate with, row upper bounds u (m,)): c <= u, u = 0, or +inf for a parametric bound
+        given as +inf (no bound: that row is dropped, evaluated with its bound replaced by 0)."""
+        p = self.params(params)
+        upper = np.zeros(self.n_cons)
+        free = ~np.isfinite(p)
+        if np.any(free):
+            for i, row in enumerate(self.rows):
+                if row.param >= 0 and free[row.param]:
+                    upper[i] = np.inf
+            p = np.where(free, 0.0, p)
+        return p, upper
+
+    def nlp_upper(self, params=None) -> tuple[np.ndarray, np.ndarray]:
+        """(p to evaluate with, upper bounds of ``nlp["g"]``): p_k for a parametric bound row (+inf: no
+        bound), 0 for the others."""
+        p, upper = self.bound_rows(params)
+        full = self.params(params)
+        out = upper.copy()
+        for i, row in enumerate(self.rows):
+            if row.param >= 0:
+                out[i] = full[row.param]
+        return p, out
+
+    def row_scales(self, params=None) -> np.ndarray:
+        """scale_i of every row (the feasibility rule c_i <= tol * scale_i)."""
+        p = self.params(params)
+        return np.array([r.scale_at(p) for r in self.rows], dtype=float)
+
+    # -- evaluation --------------------------------------------------------------------------------
+    def value(self, theta: np.ndarray, params=None) -> float:
+        return float(self.fg(theta, self.bound_rows(params)[0])[0])
+
+    def value_grad(self, theta: np.ndarray, params=None) -> tuple[float, np.ndarray]:
+        f, g = self.fg(theta, self.bound_rows(params)[0])
         return float(f), np.asarray(g, dtype=float).ravel()
 
     @property
     def hess(self):
-        """theta -> Hessian of the objective, built on first use (the symbolic Hessian is most of the
-        compile time, and gradient-only solvers never need it)."""
+        """(theta, p) -> Hessian of the objective, built on first use (the symbolic Hessian is most of
+        the compile time, and gradient-only solvers never need it)."""
         h = self.solvers.get("_hessian")
         if h is None:
             import casadi as ca
 
             expr, _ = ca.hessian(self.nlp["f"], self.nlp["x"])
-            h = self.solvers["_hessian"] = ca.Function("hessian_f", [self.nlp["x"]], [expr])
+            h = self.solvers["_hessian"] = ca.Function("hessian_f", [self.nlp["x"], self.nlp["p"]], [expr])
         return h
 
-    def hessian(self, theta: np.ndarray) -> np.ndarray:
-        return np.asarray(self.hess(theta), dtype=float)
+    def hessian(self, theta: np.ndarray, params=None) -> np.ndarray:
+        return np.asarray(self.hess(theta, self.bound_rows(params)[0]), dtype=float)
 
-    def constraints(self, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def constraints(self, theta: np.ndarray, params=None) -> tuple[np.ndarray, np.ndarray]:
+        """(c (m,), dc/dtheta (m, n_params)); a row without bound (parametric bound +inf) reads -inf."""
         if self.cons is None:
             return np.zeros(0), np.zeros((0, self.n_params))
-        c, dc = self.cons(theta)
-        return np.asarray(c, dtype=float).ravel(), np.asarray(dc, dtype=float).reshape(self.n_cons, -1)
+        p, upper = self.bound_rows(params)
+        c, dc = self.cons(theta, p)
+        c = np.asarray(c, dtype=float).ravel()
+        dc = np.asarray(dc, dtype=float).reshape(self.n_cons, -1)
+        if np.any(np.isinf(upper)):
+            c = np.where(np.isinf(upper), -np.inf, c)
+            dc = np.where(np.isinf(upper)[:, None], 0.0, dc)
+        return c, dc
+
+    def term_values(self, theta: np.ndarray) -> dict[str, float]:
+        """Every term T (squared) used by the problem at theta."""
+        v = np.asarray(self.terms(theta), dtype=float).ravel()
+        return dict(zip(self.term_names, (float(t) for t in v), strict=True))
 
     def index_values(self, theta: np.ndarray) -> dict[str, float]:
         """The three indices (square roots of the traces; nan where not finite/positive)."""
@@ -192,46 +336,98 @@ class CompiledProblem:
                 for k, v in zip(INDEX_NAMES, t, strict=True)}
 
 
+def _builtin_terms(x, u, model: str, size: float, names, extra: dict) -> dict[str, Any]:
+    """The terms of TERM_NAMES (index traces, extra terms) and Q^T Q under ``qtq``."""
+    tr = index_traces(x, u, model)
+    if set(names) & set(EXTRA_TERMS):
+        need = {}
+        if "sensitivity" in names:
+            need["sensitivity_setup"] = sensitivity_setup_from_json(extra["sensitivity"])
+        tr.update(extra_term_traces(x, u, model, size, names, need))
+    return tr
+
+
 @functools.lru_cache(maxsize=64)
 def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
-                    constraints: tuple[tuple[str, float], ...], extras: tuple = ()) -> CompiledProblem:
-    """Build and compile the objective sum_k w_k T_k and constraints T_j - max_j^2 <= 0.
+                    constraints: tuple[tuple[str, float], ...], extras: tuple = (), *,
+                    weights: tuple[str, ...] = (), bounds: tuple[str, ...] = (), builder=None) -> CompiledProblem:
+    """Build and compile sum_k w_k T_k + sum_j p_j T_j subject to T_i - p_i <= 0, T_l - max_l^2 <= 0, ...
 
-    T_k is the squared index (trace) of term k (INDEX_NAMES, or EXTRA_TERMS built from ``extras``).
-    ``extras`` is hashable data: ``(("sensitivity", json_of_section), ("isolable", (deg, detect)),
-    ("mount", MountConstraints))``.
-    Cached per process (all arguments are hashable frozen data), so a worker compiles once.
+    Parameters
+    ----------
+    param : parameterisation (``symbolic(theta) -> (X, U)``, ``n_params``, ``size``)
+    model : str
+        Decoding model of the index traces.
+    objective : ((term, weight), ...)
+        Fixed-weight terms; T_k is the squared index (trace) of term k (INDEX_NAMES, or EXTRA_TERMS
+        built from ``extras``).
+    constraints : ((term, max), ...)
+        Epsilon constraints term <= max, as T - max^2 <= 0.
+    extras : tuple
+        Hashable data: ``(("sensitivity", json_of_section), ("isolable", (deg, detect)),
+        ("mount", MountConstraints))``.
+    weights : tuple of str
+        Terms whose weights are the parameters p[0 : len(weights)] (added to ``objective``).
+    bounds : tuple of str
+        Terms with parametric bounds T <= p[len(weights) + i] (rows c = T - p, first in c).
+    builder : hashable callable, optional
+        ``builder(X, U, names) -> {name: SX}``: the term expressions (default: the built-in terms).
+
+    Cached per process (all arguments are hashable frozen data), so a worker compiles once and a
+    Pareto front, whose weights and bounds are parameters, compiles once.
     """
     import casadi as ca
 
     extra = dict(extras)
     theta = ca.SX.sym("theta", param.n_params)
+    n_w, n_b = len(weights), len(bounds)
+    p = ca.SX.sym("p", n_w + n_b)
     x, u = param.symbolic(theta)
-    tr = index_traces(x, u, model)
-    names = {k for k, _ in objective} | {k for k, _ in constraints}
-    if names & set(EXTRA_TERMS):
-        need = {}
-        if "sensitivity" in names:
-            need["sensitivity_setup"] = sensitivity_setup_from_json(extra["sensitivity"])
-        tr.update(extra_term_traces(x, u, model, param.size, names, need))
-    f = sum((w * tr[name] for name, w in objective), ca.SX(0))
+    names = sorted({k for k, _ in objective} | {k for k, _ in constraints} | set(weights) | set(bounds))
+    if builder is None:
+        tr = _builtin_terms(x, u, model, param.size, names, extra)
+        idx = tr
+    else:
+        tr = builder(x, u, tuple(names))
+        idx = {k: tr[k] for k in INDEX_NAMES if k in tr}
+        if len(idx) < len(INDEX_NAMES) or "qtq" not in tr:
+            idx = index_traces(x, u, model)
+    parts_f = [w * tr[name] for name, w in objective] + [p[i] * tr[name] for i, name in enumerate(weights)]
+    f = sum(parts_f, ca.SX(0))
     grad = ca.gradient(f, theta)
-    fg = ca.Function("fg", [theta], [f, grad])
-    traces = ca.Function("traces", [theta], [ca.vertcat(*[tr[k] for k in INDEX_NAMES])])
-    qtq = tr["qtq"] if tr["qtq"] is not None else ca.SX(1, 1)
+    fg = ca.Function("fg", [theta, p], [f, grad])
+    traces = ca.Function("traces", [theta], [ca.vertcat(*[idx[k] for k in INDEX_NAMES])])
+    qtq = idx["qtq"] if idx.get("qtq") is not None else ca.SX(1, 1)
     qtq_f = ca.Function("qtq", [theta], [qtq])
-    parts = [tr[name] - mx**2 for name, mx in constraints]
+    terms = ca.Function("terms", [theta], [ca.vertcat(*[tr[k] for k in names])])
+    parts = [tr[name] for name in bounds]  # g <= p (nlp_upper); c = g - p
+    rows = [ConstraintRow("bound", f"{name} <= its bound", 1.0, (name,), param=n_w + i)
+            for i, name in enumerate(bounds)]
+    parts += [tr[name] - mx**2 for name, mx in constraints]
+    rows += [ConstraintRow("index", f"{name} <= {mx:g}", float(mx) ** 2, (float(mx), name)) for name, mx in constraints]
     if "isolable" in extra:
         deg, det = extra["isolable"]
         parts.append(isolability_constraints(x, u, model, param.size, deg, det))
+        rows.append(ConstraintRow("isolability", f"every pair of parity vectors at least {deg:g} deg apart", 1.0,
+                                  (float(deg),)))
+        rows += [ConstraintRow("detectability", f"sensor {i + 1} detectability P_ii >= {det:g}", 1.0)
+                 for i in range(int(x.shape[0]))]
     if "mount" in extra:  # mounting constraints (layout_opt.geometry.constraints.MountConstraints)
-        parts.append(extra["mount"].sx(x))
+        mc = extra["mount"]
+        parts.append(mc.sx(x))
+        rows += [ConstraintRow(*r) for r in mc.row_info(int(x.shape[0]))]
     g = ca.vertcat(*parts) if parts else ca.SX(0, 1)
     n_cons = int(g.shape[0])
-    cons = ca.Function("cons", [theta], [g, ca.jacobian(g, theta)]) if n_cons else None
+    offset = ca.vertcat(p[n_w:], ca.SX(n_cons - n_b, 1)) if n_b else ca.SX(n_cons, 1)
+    if len(rows) != n_cons:  # pragma: no cover - a constraint family without row information
+        raise AssertionError(f"{n_cons} constraint rows but {len(rows)} row descriptions (each row needs a "
+                             "kind, label and scale: MountConstraints.row_info must follow MountConstraints.sx)")
+    cons = ca.Function("cons", [theta, p], [g - offset, ca.jacobian(g, theta)]) if n_cons else None
     return CompiledProblem(
         n_params=param.n_params, fg=fg, cons=cons, traces=traces, qtq_eig=qtq_f,
-        nlp={"x": theta, "f": f, "g": g}, n_cons=n_cons,
+        nlp={"x": theta, "p": p, "f": f, "g": g}, n_cons=n_cons, rows=tuple(rows), n_p=n_w + n_b,
+        p_names=tuple(f"weight {k}" for k in weights) + tuple(f"bound {k}" for k in bounds),
+        p_default=(1.0,) * n_w + (math.inf,) * n_b, terms=terms, term_names=tuple(names),
     )
 
 

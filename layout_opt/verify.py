@@ -63,6 +63,7 @@ from typing import Any
 import numpy as np
 
 from .model import Layout, evaluate_model
+from .optimize.solvers import FEAS_TOL, STATIONARY_RTOL, is_stationary, stationarity_tol
 from .problem import DesignProblem, SubProblem
 from .symbolic import INDEX_NAMES, index_traces, nuisance_sx
 
@@ -80,8 +81,10 @@ _FACE_NAMES = ("+x", "-x", "+y", "-y", "+z", "-z")
 class Tolerances:
     """Tolerances of the checks (all dimensionless; the objective is in squared-index units).
 
-    gradient : |Riemannian gradient of L| <= gradient * (1 + |f|)
-    feasibility : c_i <= feasibility * max_i^2
+    gradient : |Riemannian gradient of L| <= gradient * (1 + |f|) (the optimiser's stationarity rule,
+        :func:`layout_opt.optimize.is_stationary`, default STATIONARY_RTOL)
+    feasibility : c_i <= feasibility * scale_i (the optimiser's feasibility rule with each row's own
+        scale, :class:`layout_opt.symbolic.ConstraintRow`; default FEAS_TOL)
     active : c_i >= -active * max_i^2 counts as active
     dual : lambda_i >= -dual
     complementarity : |lambda_i c_i| <= complementarity
@@ -90,8 +93,8 @@ class Tolerances:
     tangent : a generator is tangent when its residual off the tangent space is <= tangent * |v|
     """
 
-    gradient: float = 1e-7
-    feasibility: float = 1e-8
+    gradient: float = STATIONARY_RTOL
+    feasibility: float = FEAS_TOL
     active: float = 1e-6
     dual: float = 1e-7
     complementarity: float = 1e-7
@@ -212,12 +215,12 @@ def kkt_conditions(grad: np.ndarray, cons: np.ndarray, jac: np.ndarray, scales: 
     lam[list(active)] = lam_a
     resid = grad + a_red @ lam_a
     gnorm = float(np.linalg.norm(resid)) if np.all(np.isfinite(resid)) else math.inf
-    gtol = tol.gradient * (1 + abs(fval))
+    gtol = stationarity_tol(fval, tol.gradient)
     viol = float(np.max(np.maximum(cons / scales, 0))) if m else 0.0
     compl = float(np.max(np.abs(lam * cons))) if m else 0.0
     dual_min = float(np.min(lam_a)) if active else 0.0
     checks = (
-        Check("stationarity", gnorm, gtol, gnorm <= gtol,
+        Check("stationarity", gnorm, gtol, is_stationary(gnorm, fval, tol.gradient),
               "|projected gradient of the Lagrangian| on the tangent space (gauge removed)"),
         Check("primal_feasibility", viol, tol.feasibility, viol <= tol.feasibility,
               "max (c_i / scale_i)_+ (epsilon constraints: (term^2 - max^2) / max^2)"),
@@ -401,10 +404,9 @@ def verify(problem: DesignProblem, layout: Layout, *, tol: Tolerances | None = N
                      "Gram-Schmidt components): null by construction, projected out")
 
     # -- first order -----------------------------------------------------------------------------
-    # scale of each constraint row: max^2 for epsilon constraints, 1 for the isolability rows (cos^2, P_ii)
-    maxes = np.ones(compiled.n_cons)
-    maxes[: len(problem.constraints)] = [m**2 for _, m in problem.constraints]
-    kkt = kkt_conditions(basis.T @ grad, cons, jc @ basis, maxes, fval, tol)
+    # scale of each constraint row (the optimiser's rule): max^2 for epsilon constraints, 2 d / a for a
+    # separation, 1 for the isolability rows (cos^2, P_ii) and keep-out cones
+    kkt = kkt_conditions(basis.T @ grad, cons, jc @ basis, compiled.row_scales(), fval, tol)
     active, lam, a_red, checks = kkt.active, kkt.multipliers, kkt.active_jacobian, kkt.checks
     gnorm = checks[0].value
     feasible = checks[1].passed
@@ -631,7 +633,7 @@ class StartsStudy:
 def relaxation_starts_study(problem: DesignProblem, candidates, *, starts: int = 12, sigma: float = 0.05,
                             seed: int = 0, solver: str = "ipopt", tol: float = 1e-6) -> StartsStudy:
     """Compare random starts with relaxation-seeded starts on a one-piece (sphere) problem."""
-    from .optimize import check_options, get_solver
+    from .optimize import check_options, get_solver, is_feasible
     from .optimize.multistart import piece_point, start_seeds
     from .relax import relax
 
@@ -649,9 +651,9 @@ def relaxation_starts_study(problem: DesignProblem, candidates, *, starts: int =
     seeds = start_seeds(seed, starts)
 
     def run(x0, s):
-        res = info.solve(compiled, x0, lb, ub, options=opts, seed=s)
-        pt = piece_point(problem, piece, np.clip(np.asarray(res.x), lb, ub))
-        ok = pt["max_violation"] <= 1e-8 and math.isfinite(pt["objective"])
+        res = info.solve(compiled, x0, lb, ub, options=opts, seed=s)  # the registry's door: clipped, polished
+        pt = piece_point(problem, piece, np.asarray(res.x))
+        ok = is_feasible(compiled, pt["theta"]) and math.isfinite(pt["objective"])
         return (pt["objective"] if ok else math.inf), res.status
 
     t0 = time.perf_counter()

@@ -5,7 +5,13 @@ Each subcommand is a module of this package exposing ``HELP`` (one line), ``conf
 module plus one line here.
 
 Exit codes: 0 success, 1 the run finished but reports a failure (e.g. a check that did not pass),
-2 bad input (one line on stderr: file, key path, what was expected), 130 interrupted.
+2 bad input (one line on stderr: file, key path, what was expected), 130 interrupted by SIGINT (Ctrl-C),
+143 stopped by SIGTERM.
+
+Signals: for the whole run SIGINT and SIGTERM are handled by :mod:`layout_opt.optimize.interrupt`: the
+first one stops every path within about a second (the running solver at its next iteration, multi-start
+loops between starts, worker pools terminated); a command that keeps partial results writes them and
+returns 130, which becomes 143 for SIGTERM.
 """
 
 from __future__ import annotations
@@ -13,6 +19,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
 import traceback
 from collections.abc import Sequence
@@ -72,7 +79,19 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit code (never raises for user errors)."""
+    """Run the CLI; returns the exit code (never raises for user errors, nor for SIGINT / SIGTERM)."""
+    from ..optimize import interrupt
+
+    with interrupt.handlers():
+        code = _main(argv)
+        if code == 130:  # a command that wrote its partial result after an interrupt
+            code = interrupt.exit_code(130)
+    return code
+
+
+def _main(argv: Sequence[str] | None) -> int:
+    from ..optimize import interrupt
+
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
@@ -84,8 +103,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"layout-opt: error: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("layout-opt: interrupted", file=sys.stderr)
-        return 130
+        sig = interrupt.requested()
+        print("layout-opt: interrupted" + (" (SIGTERM)" if sig == signal.SIGTERM else ""), file=sys.stderr)
+        return interrupt.exit_code(130)
     except BrokenPipeError:  # e.g. `layout-opt evaluate x.yaml | head`
         try:
             sys.stdout = open(os.devnull, "w")  # noqa: SIM115

@@ -66,8 +66,8 @@ def configure(p: argparse.ArgumentParser) -> None:
 
 
 def load_pareto_problem(path: str | Path):
-    """(problem, FrontSpec, sensitivity setup or None, reference layout paths, IPOPT options) of a pareto
-    problem file."""
+    """(problem, FrontSpec, sensitivity setup or None, reference layout paths, solver section (``.name``,
+    ``.options``), reference_starts) of a pareto problem file."""
     data = read_yaml_mapping(path, what="problem")
     if "pareto" not in data:
         raise InputError("expected a pareto: section (objectives: [a, b], points: K)", file=str(path), key="pareto")
@@ -79,9 +79,6 @@ def load_pareto_problem(path: str | Path):
             raise InputError(f"unknown objective {o!r} (terms: {', '.join(TERMS)}; sweeps: {', '.join(SWEEPS)})",
                              file=str(path), key=f"pareto.objectives[{i}]")
     problem, solver = problem_from_mapping(data, file=str(path))
-    if solver.name != "ipopt":
-        raise InputError("pareto fronts are traced with IPOPT (epsilon bounds as solver parameters); set "
-                         "solver.name: ipopt", file=str(path), key="solver.name")
     setup = None
     if data.get("sensitivity") is not None:
         from ..config.sensitivity import sensitivity_from_mapping
@@ -106,13 +103,20 @@ def load_pareto_problem(path: str | Path):
         if not p.is_file():
             raise InputError(f"no such layout file {str(p)!r}", file=str(path), key=f"references[{i}]")
         refs.append(p)
-    return problem, spec, setup, refs, dict(solver.options), sec.reference_starts
+    if spec.sweep is None:
+        from ..optimize import get_solver
+
+        if not get_solver(solver.name).constraints:
+            raise InputError(f"solver {solver.name} does not support inequality constraints, which the epsilon "
+                             "bounds of a front are (use ipopt, nlopt:LD_SLSQP, nlopt:LD_MMA, nlopt:LD_CCSAQ, ...)",
+                             file=str(path), key="solver.name")
+    return problem, spec, setup, refs, solver, sec.reference_starts
 
 
 def run(args: argparse.Namespace) -> int:
     import dataclasses
 
-    problem, spec, setup, refs, options, ref_starts = load_pareto_problem(args.problem)
+    problem, spec, setup, refs, solver, ref_starts = load_pareto_problem(args.problem)
     for flag, val, low in (("--points", args.points, 2), ("--starts", args.starts, 0)):
         if val is not None and val < low:
             raise InputError(f"{flag}: expected an integer >= {low}, got {val}")
@@ -122,7 +126,8 @@ def run(args: argparse.Namespace) -> int:
         spec = dataclasses.replace(spec, starts=args.starts)
     extra = tuple(load_layout(p) for p in refs) if ref_starts else ()
     try:
-        result = trace_front(problem, spec, setup=setup, options=options, extra_starts=extra)
+        result = trace_front(problem, spec, setup=setup, options=dict(solver.options), extra_starts=extra,
+                             solver=solver.name)
     except ValueError as exc:  # e.g. a problem with several pieces
         raise InputError(str(exc), file=str(args.problem)) from None
     out = Path(args.out) if args.out else Path("results") / "pareto" / problem.name

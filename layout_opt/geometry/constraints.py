@@ -81,6 +81,28 @@ class MountConstraints:
                 rows.append(ca.dot(p, ca.DM(nv)) - cb * ca.sqrt(ca.dot(p, p) + 1e-12))
         return ca.vertcat(*rows) if rows else ca.SX(0, 1)
 
+    def row_info(self, n: int) -> list[tuple]:
+        """(kind, label, scale, data) of every row of :meth:`sx`, in the same order.
+
+        The scale measures each row against the mount size a (the feasibility rule is c <= tol * scale):
+        a separation row (d / a)^2 - |x_k - x_l|^2 ~ 2 (d / a) (d - D) / a has scale 2 d / a, so the
+        rule bounds the distance deficit d - D by tol * a [m]; a keep-out row x.n - cos(beta)|x| is a
+        length in units of a (scale 1).
+        """
+        m = n // self.unit_size
+        out = []
+        if self.min_separation is not None:
+            d = float(self.min_separation)
+            for i in range(m):
+                for j in range(i + 1, m):
+                    out.append(("min_separation", f"units {i + 1} and {j + 1} at least {d:g} m apart",
+                                2 * d / self.size, (d, float(self.size))))
+        for nv, beta in self.keep_out:
+            for k in range(m):
+                out.append(("keep_out", f"unit {k + 1} outside the {beta:g} deg keep-out cone about "
+                                        f"{list(map(float, nv))}", 1.0, (float(self.size),)))
+        return out
+
 
 def constraint_report(cons: MountConstraints, positions: np.ndarray) -> dict:
     """Achieved separation and keep-out angles of a layout (positions (N, 3) [m]), with violations."""

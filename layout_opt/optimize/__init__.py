@@ -17,9 +17,27 @@ import numpy as np
 from ..geometry import FacePattern
 from ..model import Layout
 from ..problem import DesignProblem, SubProblem
+from .interrupt import Interrupted
 from .multistart import piece_point, run_starts, start_seeds
-from .results import NUISANCE_RCOND, STATUSES, LocalResult, OptimizeResult, StartResult  # noqa: F401
-from .solvers import SOLVERS, check_options, get_solver, solver_versions
+from .results import (  # noqa: F401
+    NUISANCE_RCOND,
+    SOLUTION_STATUSES,
+    STATUS_GROUPS,
+    STATUSES,
+    LocalResult,
+    OptimizeResult,
+    StartResult,
+)
+from .solvers import (
+    FEAS_TOL,
+    SOLVERS,
+    STATIONARY_RTOL,
+    check_options,
+    get_solver,
+    is_feasible,
+    is_stationary,
+    solver_versions,
+)
 
 __all__ = [
     "optimize",
@@ -30,7 +48,14 @@ __all__ = [
     "StartResult",
     "LocalResult",
     "STATUSES",
+    "STATUS_GROUPS",
+    "SOLUTION_STATUSES",
     "SOLVERS",
+    "FEAS_TOL",
+    "STATIONARY_RTOL",
+    "is_feasible",
+    "is_stationary",
+    "Interrupted",
     "check_options",
     "get_solver",
     "solver_versions",

@@ -3,7 +3,7 @@
 Start k's seed is ``SeedSequence(seed).spawn(starts)[k].generate_state(1)[0]``: it depends on (seed,
 k) alone, and every start is a deterministic computation from it, so the results do not depend on
 the number of workers or on the order in which starts finish. Workers ignore SIGINT; the parent
-catches Ctrl-C, terminates the pool and keeps the finished starts.
+catches Ctrl-C / SIGTERM (:mod:`.interrupt`), terminates the pool and keeps the finished starts.
 """
 
 from __future__ import annotations
@@ -11,15 +11,15 @@ from __future__ import annotations
 import functools
 import math
 import multiprocessing
-import signal
 import time
 from collections.abc import Callable
 
 import numpy as np
 
 from ..model import evaluate_model
+from . import interrupt
 from .results import StartResult
-from .solvers import FEAS_TOL, get_solver
+from .solvers import get_solver, is_feasible, violation_message
 
 __all__ = ["start_seeds", "run_start", "run_starts", "piece_point"]
 
@@ -76,19 +76,19 @@ def run_start(problem, solver: str, options: dict, seed: int, index: int) -> Sta
         compiled = problem.compile(piece)
         x0 = piece.param.random(rng)
         lb, ub = piece.param.bounds()
-        res = info.solve(compiled, x0, lb, ub, options=options, seed=seed)
+        res = info.solve(compiled, x0, lb, ub, options=options, seed=seed)  # clipped, polished, status checked
         solved += 1
         iters += res.iterations
         evals += res.evaluations
-        pt = piece_point(problem, piece, np.clip(np.asarray(res.x), lb, ub))
+        pt = piece_point(problem, piece, np.asarray(res.x))
         status, message = res.status, res.message
-        if pt["max_violation"] > FEAS_TOL and status != "infeasible":
+        feasible = is_feasible(compiled, pt["theta"])
+        if not feasible and status != "infeasible":  # pragma: no cover - normalising moved it off the rule
             status = "infeasible"
-            message += f"; the end point violates a constraint by {pt['max_violation']:.3g} (in index^2)"
-        feasible = pt["max_violation"] <= FEAS_TOL
+            message += f"; the end point is infeasible: {violation_message(compiled, pt['theta'])}"
         f = pt["traces_objective"] if feasible and math.isfinite(pt["objective"]) else math.inf
         if best is None or f < best_f:
-            best, best_f = (piece, pt, status, message), f
+            best, best_f = (piece, pt, status, message, feasible), f
     if best is None:  # no piece at all: every model-9 pattern violates a constraint already in 6 columns
         inf = math.inf
         return StartResult(
@@ -100,19 +100,15 @@ def run_start(problem, solver: str, options: dict, seed: int, index: int) -> Sta
             grad_norm=inf, max_violation=inf, pieces_solved=0, pieces_pruned=0, iterations=0, evaluations=0,
             time_s=time.perf_counter() - t0, nuisance_rcond=1.0,
         )
-    piece, pt, status, message = best
+    piece, pt, status, message, feasible = best
     return StartResult(
         index=index, seed=seed, status=status, message=message,
-        objective=pt["objective"] if pt["max_violation"] <= FEAS_TOL else math.inf,
+        objective=pt["objective"] if feasible else math.inf,
         indices=pt["indices"], piece=piece.label, theta=tuple(float(v) for v in pt["theta"]),
         grad_norm=pt["grad_norm"], max_violation=pt["max_violation"], pieces_solved=solved,
         pieces_pruned=pruned, iterations=iters, evaluations=evals, time_s=time.perf_counter() - t0,
         nuisance_rcond=pt["nuisance_rcond"],
     )
-
-
-def _ignore_sigint() -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _worker(job):
@@ -123,13 +119,19 @@ def _worker(job):
 def run_starts(problem, solver: str, options: dict, seeds: list[int], *, workers: int = 1,
                progress: Callable[[int, int, StartResult], None] | None = None,
                ) -> tuple[list[StartResult], bool]:
-    """All starts; returns (finished results sorted by index, interrupted?)."""
+    """All starts; returns (finished results sorted by index, interrupted?).
+
+    SIGINT / SIGTERM (or a KeyboardInterrupt from ``progress``) ends the run after the starts already
+    finished: inline, the running start stops at its solver's next iteration; with a pool, the workers
+    (which ignore SIGINT) are terminated.
+    """
     jobs = [(problem, solver, options, s, k) for k, s in enumerate(seeds)]
     done: list[StartResult] = []
     interrupted = False
     if workers <= 1 or len(jobs) <= 1:
         try:
             for job in jobs:
+                interrupt.check()
                 done.append(_worker(job))
                 if progress:
                     progress(len(done), len(jobs), done[-1])
@@ -141,7 +143,8 @@ def run_starts(problem, solver: str, options: dict, seeds: list[int], *, workers
         ctx = multiprocessing.get_context("spawn")
         pool = None
         try:
-            pool = ctx.Pool(min(workers, len(jobs)), initializer=_ignore_sigint)
+            with interrupt.deferred():  # a pool half-built when a signal arrives would leak its processes
+                pool = ctx.Pool(min(workers, len(jobs)), initializer=interrupt.worker_init)
             for res in pool.imap_unordered(_worker, jobs):
                 done.append(res)
                 if progress:
@@ -150,8 +153,10 @@ def run_starts(problem, solver: str, options: dict, seeds: list[int], *, workers
         except KeyboardInterrupt:
             interrupted = True
             if pool is not None:
-                pool.terminate()
+                with interrupt.deferred(raise_on_exit=False):
+                    pool.terminate()
         finally:
             if pool is not None:
-                pool.join()
+                with interrupt.deferred(raise_on_exit=False):
+                    pool.join()
     return sorted(done, key=lambda r: r.index), interrupted

@@ -5,13 +5,30 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["STATUSES", "NUISANCE_RCOND", "LocalResult", "StartResult", "OptimizeResult"]
+__all__ = ["STATUSES", "STATUS_GROUPS", "SOLUTION_STATUSES", "NUISANCE_RCOND", "LocalResult", "StartResult",
+           "OptimizeResult"]
 
-# converged      : the solver reports convergence (KKT to its tolerance)
-# max_iterations : an iteration / evaluation / time budget ran out
-# infeasible     : the solver reports infeasibility, or the final point violates a constraint
-# solver_error   : anything else the solver reports (its own message is kept)
-STATUSES = ("converged", "max_iterations", "infeasible", "solver_error")
+# The one status vocabulary of every solve (each solver's table is in .solvers), grouped as cvxpy does:
+#   solution present
+#     converged            : the solver reports convergence (KKT to its tolerance)
+#     converged_inaccurate : the solver reports a solution to a looser tolerance (IPOPT
+#                            Solved_To_Acceptable_Level, NLopt ROUNDOFF_LIMITED at a feasible finite point)
+#   inaccurate / stopped
+#     max_iterations       : an iteration / evaluation / time budget ran out
+#     interrupted          : stopped by SIGINT / SIGTERM (a start cut short; the run raises Interrupted)
+#   infeasible
+#     infeasible           : the solver reports infeasibility, or the end point violates the feasibility
+#                            rule (c_i <= FEAS_TOL * scale_i) after the polish step
+#   error
+#     solver_error         : anything else the solver reports (its own message is kept)
+STATUSES = ("converged", "converged_inaccurate", "max_iterations", "infeasible", "solver_error", "interrupted")
+STATUS_GROUPS = {
+    "solution": ("converged", "converged_inaccurate"),
+    "inaccurate": ("max_iterations", "interrupted"),
+    "infeasible": ("infeasible",),
+    "error": ("solver_error",),
+}
+SOLUTION_STATUSES = STATUS_GROUPS["solution"]
 
 NUISANCE_RCOND = 1e-3  # s_min / s_max of Q below this: the nuisance block is (nearly) losing rank
 

@@ -7,6 +7,7 @@ from typing import Any
 from ..model import evaluate
 from ..report import evaluation_dict
 from .results import OptimizeResult
+from .solvers import is_stationary
 
 __all__ = ["result_dict", "stationarity_dict"]
 
@@ -17,7 +18,7 @@ def stationarity_dict(st) -> dict[str, Any]:
         "objective": st.objective,
         "traces_objective": st.traces_objective,
         "grad_norm": st.grad_norm,
-        "stationary": bool(st.grad_norm < 1e-8),
+        "stationary": is_stationary(st.grad_norm, st.traces_objective),
         "hessian_min_eig": st.hessian_min_eig,
         "max_violation": st.max_violation,
         "indices": dict(st.indices),

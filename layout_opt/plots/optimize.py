@@ -11,8 +11,9 @@ from . import new_figure
 
 __all__ = ["layout_figure", "starts_figure"]
 
-_STATUS_COLOURS = {"converged": "tab:blue", "max_iterations": "tab:orange", "infeasible": "tab:red",
-                   "solver_error": "tab:purple"}
+# one colour per status of layout_opt.optimize.STATUSES (a test checks that every status has one)
+_STATUS_COLOURS = {"converged": "tab:blue", "converged_inaccurate": "tab:cyan", "max_iterations": "tab:orange",
+                   "infeasible": "tab:red", "solver_error": "tab:purple", "interrupted": "tab:gray"}
 
 
 def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount: dict | None = None) -> Figure:
