@@ -6,7 +6,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pytest
 
 from layout_opt.geometry.constraints import MountConstraints, constraint_report
 from layout_opt.optimize import FEAS_TOL, STATIONARY_RTOL, Stationarity, is_stationary, optimize
