@@ -13,11 +13,11 @@ What :meth:`SolverInfo.solve` adds to every adapter:
 * **one status vocabulary** (:data:`layout_opt.optimize.results.STATUSES`), one table per solver here;
 * **one feasibility rule**: an end point is feasible when c_i <= FEAS_TOL * scale_i for every row, each
   row against its own size (:class:`layout_opt.symbolic.ConstraintRow`: an index bound relative to
-  max^2, a separation relative to the mount size, ...). The end point is clipped to the box and, when it
-  violates the rule by no more than a solver's own slack (IPOPT relaxes every bound by 1e-8 relative,
-  then the box clip moves points again), projected back by a few least-norm Gauss-Newton steps
-  (:func:`polish`); a point that stays infeasible has status ``infeasible`` and a message naming the row
-  and the violation in that row's unit;
+  max^2, a separation relative to the mount size, ...). The end point is clipped to the box and, when the
+  solver reports a solution (converged, converged_inaccurate) that violates the rule by no more than a
+  solver's own slack (IPOPT relaxes every bound by 1e-8 relative, then the box clip moves points again),
+  projected back by a few least-norm Gauss-Newton steps (:func:`polish`); a point that stays infeasible
+  has status ``infeasible`` and a message naming the row and the violation in that row's unit;
 * **interrupts**: a SIGINT / SIGTERM during the solve stops it at the next iteration (IPOPT's iteration
   callback, NLopt's objective) and raises :class:`~layout_opt.optimize.interrupt.Interrupted` after it.
 """
@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from . import interrupt
-from .results import LocalResult
+from .results import SOLUTION_STATUSES, LocalResult
 
 __all__ = ["SOLVERS", "SolverInfo", "FEAS_TOL", "POLISH_MAX", "STATIONARY_RTOL", "IPOPT_STATUS", "NLOPT_STATUS",
            "check_options", "get_solver", "solver_versions", "max_scaled_violation", "is_feasible",
@@ -158,7 +158,7 @@ class SolverInfo:
         x = np.clip(np.asarray(raw.x, dtype=float), lb, ub)
         status, message = raw.status, raw.message
         v, _ = max_scaled_violation(compiled, x, p)
-        if FEAS_TOL < v <= POLISH_MAX and status != "infeasible":
+        if FEAS_TOL < v <= POLISH_MAX and status in SOLUTION_STATUSES:  # a solution just outside: project it
             before = violation_message(compiled, x, p)
             y = polish(compiled, x, lb, ub, p)
             if is_feasible(compiled, y, p):
