@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from layout_opt.geometry.constraints import MountConstraints, constraint_report
 from layout_opt.optimize import FEAS_TOL, STATIONARY_RTOL, Stationarity, is_stationary, optimize
@@ -47,7 +48,7 @@ def test_a_small_separation_is_polished_onto_the_rule():
     assert is_feasible(prob.compile(piece), np.asarray(s.theta))
 
 
-def test_polish_projects_a_slightly_infeasible_point_and_refuses_a_far_one():
+def test_polish_projects_a_slightly_infeasible_point():
     prob = _board(d=0.002)
     piece = prob.subproblems()[0]
     compiled = prob.compile(piece)
@@ -61,8 +62,8 @@ def test_polish_projects_a_slightly_infeasible_point_and_refuses_a_far_one():
     assert not is_feasible(compiled, bad)
     good = polish(compiled, bad, lb, ub)
     assert is_feasible(compiled, good) and np.linalg.norm(good - bad) < 1e-6
-    far = np.clip(theta + 1e3 * step, lb, ub)  # no projection from far away: returned unchanged
-    assert max_scaled_violation(compiled, far)[0] > 1e-4
+    v, i_worst = max_scaled_violation(compiled, bad)
+    assert i_worst == i and v == pytest.approx(5 * FEAS_TOL, rel=1e-3)
 
 
 def test_row_scales_follow_each_constraint_kind():

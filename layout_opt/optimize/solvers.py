@@ -146,7 +146,8 @@ class SolverInfo:
         """Solve from x0 in the box [lb, ub] with parameters ``params`` (None: the problem's defaults).
 
         Returns the end point clipped to the box and polished onto the constraints (module docstring),
-        its objective, and the status in the package's vocabulary; raises
+        its objective (inf where the point is infeasible to the rule), and the status in the package's
+        vocabulary; raises
         :class:`~layout_opt.optimize.interrupt.Interrupted` on SIGINT / SIGTERM.
         """
         p = compiled.params(params)
