@@ -257,10 +257,11 @@ def run_sweep(spec: SweepSpec, *, workers: int = 1, executor: cf.Executor | None
                     progress(len(rows), len(spec.tasks), rows[-1])
         except KeyboardInterrupt:
             with interrupt.deferred(raise_on_exit=False):
-                for f in futures:
-                    f.cancel()
-                if own:
+                if own:  # the pool marks its own pending futures broken (cancelling them here races with it)
                     _terminate_workers(ex)
+                else:
+                    for f in futures:
+                        f.cancel()
             raise
         finally:
             if own:
