@@ -28,8 +28,8 @@ on the normalised squared terms) adds points and warm starts. Finally only the n
 kept (:func:`non_dominated`).
 
 Solvers. The weights and the epsilon bounds are parameters p of one compiled problem per front
-(:func:`layout_opt.symbolic.compile_problem` with ``weights=`` and ``bounds=``: rows T - p <= 0, a
-bound +inf drops its row), so a front compiles once; every point is solved through the solver registry
+(:func:`layout_opt.symbolic.compile_problem` with ``weights=`` and ``bounds=``: rows c = T - p <= 0,
+given to IPOPT as T <= p; a bound +inf drops its row), so a front compiles once; every point is solved through the solver registry
 (``get_solver(name).solve(..., params=p)``, :mod:`layout_opt.optimize.solvers`), with IPOPT by default
 and any registered solver that supports constraints (NLopt's SLSQP, MMA, ...) as the problem file's
 ``solver:`` choice. With IPOPT the fronts turn off its bound relaxation (``bound_relax_factor 0``,

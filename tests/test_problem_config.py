@@ -116,7 +116,8 @@ CASES = [
      "nlopt:LD_MMA, nlopt:LD_CCSAQ, nlopt:LD_LBFGS, nlopt:LN_COBYLA, nlopt:GN_ISRES, nlopt:G_MLSL_LDS, "
      "nlopt:AUGLAG)"),
     ({"solver": {"name": "ipopt", "options": {"maxiter": 5}}},
-     "prob.yaml: solver.options.maxiter: unknown option for solver ipopt (allowed: max_iter, tol, hessian)"),
+     "prob.yaml: solver.options.maxiter: unknown option for solver ipopt (allowed: max_iter, tol, hessian, "
+     "bound_relax_factor, constr_viol_tol)"),
     ({"solver": {"name": "ipopt", "options": {"max_iter": "many"}}},
      "prob.yaml: solver.options: option 'max_iter' of solver ipopt expects an integer, got 'many'"),
     ({"solver": {"name": "nlopt:G_MLSL_LDS"}, "constraints": [{"index": "w_gdop", "max": 0.9}]},
