@@ -29,8 +29,9 @@ kept (:func:`non_dominated`).
 
 Solvers. The weights and the epsilon bounds are parameters p of one compiled problem per front
 (:func:`layout_opt.symbolic.compile_problem` with ``weights=`` and ``bounds=``: rows c = T - p <= 0,
-given to IPOPT as T <= p; a bound +inf drops its row), so a front compiles once; every point is solved through the solver registry
-(``get_solver(name).solve(..., params=p)``, :mod:`layout_opt.optimize.solvers`), with IPOPT by default
+given to IPOPT as T <= p; a bound +inf drops its row), so a front compiles once; every point is
+solved through the solver registry (``get_solver(name).solve(..., params=p)``,
+:mod:`layout_opt.optimize.solvers`), with IPOPT by default
 and any registered solver that supports constraints (NLopt's SLSQP, MMA, ...) as the problem file's
 ``solver:`` choice. With IPOPT the fronts turn off its bound relaxation (``bound_relax_factor 0``,
 ``constr_viol_tol 1e-12``: an epsilon bound must hold as given) unless the file sets them. A point is
