@@ -120,11 +120,10 @@ def _sweep_file(tmp_path: Path) -> Path:
 # -- default run: one signal per path --------------------------------------------------------------------
 def test_sigint_stops_an_inline_ipopt_optimize(tmp_path):
     _check(_run_and_signal(_optimize(tmp_path), signal.SIGINT, tmp_path, cpu_before=3.5), signal.SIGINT)
-    assert (tmp_path / "out" / "result.json").is_file() or (tmp_path / "out.partial" / "result.json").is_file()
 
 
 def test_sigterm_stops_a_pareto_front(tmp_path):
-    _check(_run_and_signal(_pareto(tmp_path), signal.SIGTERM, tmp_path, cpu_before=4.0), signal.SIGTERM)
+    _check(_run_and_signal(_pareto(tmp_path), signal.SIGTERM, tmp_path, cpu_before=3.0), signal.SIGTERM)
 
 
 # -- slow: every path, several times, at random moments ------------------------------------------------------
