@@ -50,7 +50,7 @@ def configure(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import dataclasses
 
-    problem, spec, setup, refs, options, ref_starts = load_pareto_problem(args.problem)
+    problem, spec, setup, refs, solver, ref_starts = load_pareto_problem(args.problem)
     out = Path(args.out) if args.out else Path("results") / "pareto" / problem.name
     check_output_dir(out, force=args.force)
     for flag, val, low in (("--points", args.points, 2), ("--starts", args.starts, 0)):
@@ -63,7 +63,8 @@ def run(args: argparse.Namespace) -> int:
     refs = [(str(p), load_layout(p)) for p in refs]  # (file as given, layout)
     extra = tuple(lay for _, lay in refs) if ref_starts else ()
     try:
-        result = trace_front(problem, spec, setup=setup, options=options, extra_starts=extra)
+        result = trace_front(problem, spec, setup=setup, options=dict(solver.options), extra_starts=extra,
+                             solver=solver.name)
     except ValueError as exc:  # e.g. a problem with several pieces
         raise InputError(str(exc), file=str(args.problem)) from None
     data = front_data(result, refs, setup)

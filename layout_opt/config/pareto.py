@@ -53,8 +53,8 @@ class ParetoSection(BaseModel):
 
 
 def load_pareto_problem(path: str | Path):
-    """(problem, FrontSpec, sensitivity setup or None, reference layout paths, IPOPT options,
-    reference_starts) of a pareto problem file; :class:`InputError` naming the key path otherwise."""
+    """(problem, FrontSpec, sensitivity setup or None, reference layout paths, solver section (``.name``,
+    ``.options``), reference_starts) of a pareto problem file; :class:`InputError` naming the key path otherwise."""
     data = read_yaml_mapping(path, what="problem")
     if "pareto" not in data:
         raise InputError("expected a pareto: section (objectives: [a, b], points: K)", file=str(path), key="pareto")
@@ -66,9 +66,6 @@ def load_pareto_problem(path: str | Path):
             raise InputError(f"unknown objective {o!r} (terms: {', '.join(TERMS)}; sweeps: {', '.join(SWEEPS)})",
                              file=str(path), key=f"pareto.objectives[{i}]")
     problem, solver = problem_from_mapping(data, file=str(path))
-    if solver.name != "ipopt":
-        raise InputError("pareto fronts are traced with IPOPT (epsilon bounds as solver parameters); set "
-                         "solver.name: ipopt", file=str(path), key="solver.name")
     setup = None
     if data.get("sensitivity") is not None:
         from .sensitivity import sensitivity_from_mapping
@@ -93,4 +90,11 @@ def load_pareto_problem(path: str | Path):
         if not p.is_file():
             raise InputError(f"no such layout file {str(p)!r}", file=str(path), key=f"references[{i}]")
         refs.append(p)
-    return problem, spec, setup, refs, dict(solver.options), sec.reference_starts
+    if spec.sweep is None:
+        from ..optimize import get_solver
+
+        if not get_solver(solver.name).constraints:
+            raise InputError(f"solver {solver.name} does not support inequality constraints, which the epsilon "
+                             "bounds of a front are (use ipopt, nlopt:LD_SLSQP, nlopt:LD_MMA, nlopt:LD_CCSAQ, ...)",
+                             file=str(path), key="solver.name")
+    return problem, spec, setup, refs, solver, sec.reference_starts
