@@ -52,19 +52,26 @@ class _Parser(argparse.ArgumentParser):
         raise InputError(f"{message} (see '{self.prog} --help')")
 
 
-def _available() -> dict[str, object]:
-    mods = {}
-    for name, path in COMMANDS.items():
-        try:
-            mods[name] = importlib.import_module(path)
-        except ModuleNotFoundError as exc:
-            if exc.name == path:  # the subcommand is not part of this version
-                continue
-            raise
-    return mods
+def _help_of(path: str) -> str | None:
+    """The module's ``HELP`` string read from its source (no import: ``layout-opt --help`` stays light);
+    None when the module is not part of this version."""
+    import ast
+    import importlib.util
+
+    spec = importlib.util.find_spec(path)
+    if spec is None or not spec.origin:
+        return None
+    with open(spec.origin, encoding="utf-8") as fh:
+        tree = ast.parse(fh.read())
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "HELP" for t in node.targets):
+            return str(ast.literal_eval(node.value))
+    return ""
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser; only ``command``'s module is imported (the others are listed with their HELP, read
+    from their source), so start-up costs what the chosen command needs and ``--help`` almost nothing."""
     from .. import __version__
 
     parser = _Parser(
@@ -73,10 +80,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"layout-opt {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name, mod in _available().items():
-        p = sub.add_parser(name, help=mod.HELP, description=mod.HELP)
-        mod.configure(p)
-        p.set_defaults(_run=mod.run)
+    for name, path in COMMANDS.items():
+        if name == command:
+            mod = importlib.import_module(path)
+            p = sub.add_parser(name, help=mod.HELP, description=mod.HELP)
+            mod.configure(p)
+            p.set_defaults(_run=mod.run)
+            continue
+        text = _help_of(path)
+        if text is not None:
+            sub.add_parser(name, help=text, description=text)
     return parser
 
 
@@ -95,7 +108,9 @@ def _main(argv: Sequence[str] | None) -> int:
     from ..optimize import interrupt
 
     try:
-        parser = build_parser()
+        argv = list(sys.argv[1:] if argv is None else argv)
+        command = next((a for a in argv if not a.startswith("-")), None)
+        parser = build_parser(command if command in COMMANDS else None)
         args = parser.parse_args(argv)
         if not getattr(args, "_run", None):
             parser.print_help()
