@@ -50,27 +50,101 @@ from .mounts import (
 from .sites import MAX_SELECTIONS, SiteSet, count_selections
 from .units import UNIT_SIZES
 
-__all__ = ["Mount", "Sphere", "SymmetricSphere", "Cube", "Plane", "Cylinder", "Sites", "MountDrawing", "MOUNTS",
+__all__ = ["Mount", "Sphere", "SymmetricSphere", "Cube", "Plane", "Cylinder", "Sites", "MountDrawing", "BoardFace",
+           "BoardFeature", "MOUNTS",
            "MOUNT_NAMES", "MOUNT_KEYS", "MOUNT_CLASSES", "mount_class", "mount_of", "mount_from_fields",
            "plane_resolution_note"]
 
 @dataclass(frozen=True)
+class BoardFeature:
+    """A keep-out or a hole of a board face, in the face's own coordinates.
+
+    Attributes
+    ----------
+    kind : {"keep_out", "hole"}
+    polygon : ndarray
+        (k, 2) [m] vertices in the face's (e1, e2) coordinates (closed implicitly); a circle is a polygon.
+    label : str
+        What the drawing writes beside it (e.g. "M3", "connector"); may be empty.
+    """
+
+    kind: str
+    polygon: np.ndarray
+    label: str = ""
+
+
+@dataclass(frozen=True)
+class BoardFace:
+    """One face of a board as a designer looks at it (from outside, towards -normal).
+
+    Attributes
+    ----------
+    name : str
+        E.g. "top (+z)", "bottom (-z), seen from below".
+    origin : ndarray
+        (3,) [m] a point of the face's plane (its (0, 0)).
+    e1, e2 : ndarray
+        (3,) unit in-plane directions drawn rightwards and upwards; e1 x e2 is the face's outward normal.
+    outline : ndarray
+        (k, 2) [m] the board outline in (e1, e2) coordinates.
+    features : tuple of BoardFeature
+        Keep-outs and holes of this face.
+    footprint : (float, float) or None
+        Chip body (length along the part's first axis, width) [m], drawn at every part of the face.
+    """
+
+    name: str
+    origin: np.ndarray
+    e1: np.ndarray
+    e2: np.ndarray
+    outline: np.ndarray
+    features: tuple[BoardFeature, ...] = ()
+    footprint: tuple[float, float] | None = None
+
+    def plane_distance(self, positions: np.ndarray) -> np.ndarray:
+        """|n . (r - origin)| [m] of points (N, 3) [m] from the face's plane."""
+        n = np.cross(self.e1, self.e2)
+        return np.abs((np.asarray(positions, dtype=float) - self.origin) @ n)
+
+
+@dataclass(frozen=True)
 class MountDrawing:
-    """What a figure draws of a mount: grey polylines, optional marker points, and the half-extent.
+    """What a figure draws of a mount (:mod:`layout_opt.plots.optimize`): the view a designer uses.
 
     Attributes
     ----------
     lines : tuple of ndarray
-        Polylines, each (k, 3) [m].
+        Polylines, each (k, 3) [m] (the 3-D view and the generic orthographic views).
     points : ndarray
         (M, 3) [m] marker points (candidate sites), possibly empty.
     extent : float
         Half-extent of the mount [m] (the axes limits cover it).
+    view : str
+        The flat view: ``"sphere"`` (two hemispheres seen from +z and -z), ``"box"`` (the box unfolded as
+        a net), ``"cylinder"`` (the lateral surface unrolled), ``"board"`` (each face from outside), or
+        ``""`` for a mount without a specific view (orthographic top, front and side views).
+    dims : tuple of float
+        The view's dimensions [m]: sphere (a,), box half-sides (hx, hy, hz), cylinder (R, h).
+    centre : tuple of float
+        (3,) [m] centre of the box view.
+    faces : tuple of BoardFace
+        The board view's faces, drawn side by side.
+    normalisation : str
+        What the normalising length a is on this mount (the figure's caption states it).
     """
 
     lines: tuple[np.ndarray, ...]
     points: np.ndarray
     extent: float
+    view: str = ""
+    dims: tuple[float, ...] = ()
+    centre: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    faces: tuple[BoardFace, ...] = ()
+    normalisation: str = ""
+
+
+def _mm(x: float) -> str:
+    return f"{1e3 * x:.4g} mm"
 
 
 def _no_points() -> np.ndarray:
@@ -211,7 +285,10 @@ class Mount:
         return {"size": self.size}
 
     def drawing(self) -> MountDrawing:
-        raise NotImplementedError
+        """How a figure draws the mount; this default (a mount without a drawing of its own) has no lines,
+        and the figure shows the parts in orthographic top, front and side views."""
+        return MountDrawing(lines=(), points=_no_points(), extent=self.radius,
+                            normalisation=f"a = {_mm(self.size)} ({self.phrase}; bounding radius {_mm(self.radius)})")
 
     # -- geometry (independent of the parameterisations) ----------------------------------------
     def residual(self, positions: np.ndarray) -> np.ndarray:
@@ -347,7 +424,8 @@ class Sphere(Mount):
     def drawing(self) -> MountDrawing:
         u, v = np.mgrid[0: 2 * np.pi: 40j, 0: np.pi: 20j]
         grid = self.size * np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)], axis=-1)
-        return MountDrawing(lines=_grid_lines(grid), points=_no_points(), extent=self.size)
+        return MountDrawing(lines=_grid_lines(grid), points=_no_points(), extent=self.size, view="sphere",
+                            dims=(self.size,), normalisation=f"a = {_mm(self.size)}: the sphere radius")
 
     def residual(self, positions):
         return np.abs(np.linalg.norm(np.asarray(positions, dtype=float), axis=1) - self.size)
@@ -534,7 +612,10 @@ class Cube(Mount):
                     i, j = [x for x in range(3) if x != k]
                     pts[:, k], pts[:, i], pts[:, j] = (-1, 1), s1, s2
                     lines.append(self.size * pts)
-        return MountDrawing(lines=tuple(lines), points=_no_points(), extent=self.size)
+        a = self.size
+        return MountDrawing(lines=tuple(lines), points=_no_points(), extent=a, view="box", dims=(a, a, a),
+                            normalisation=f"a = {_mm(a)}: the cube half-side (bounding radius sqrt(3) a = "
+                                          f"{_mm(self.radius)})")
 
     def residual(self, positions):
         return np.abs(np.max(np.abs(np.asarray(positions, dtype=float)), axis=1) - self.size)
@@ -628,7 +709,11 @@ class Plane(Mount):
     def drawing(self) -> MountDrawing:
         a, b = self.size, self.half_width
         rect = np.array([[-a, -b, 0], [a, -b, 0], [a, b, 0], [-a, b, 0], [-a, -b, 0]], dtype=float)
-        return MountDrawing(lines=(rect,), points=_no_points(), extent=max(a, b))
+        face = BoardFace(name="board z = 0, seen from +z", origin=np.zeros(3), e1=np.array([1.0, 0.0, 0.0]),
+                         e2=np.array([0.0, 1.0, 0.0]), outline=rect[:4, :2].copy())
+        return MountDrawing(lines=(rect,), points=_no_points(), extent=max(a, b), view="board", faces=(face,),
+                            normalisation=f"a = {_mm(a)}: the board half-length (|y| <= b = {_mm(b)}; bounding "
+                                          f"radius {_mm(self.radius)})")
 
     def residual(self, positions):
         p = np.asarray(positions, dtype=float)
@@ -692,7 +777,10 @@ class Cylinder(Mount):
     def drawing(self) -> MountDrawing:
         u, z = np.mgrid[0: 2 * np.pi: 40j, -0.5: 0.5: 5j]
         grid = np.stack([self.size * np.cos(u), self.size * np.sin(u), self.height * z], axis=-1)
-        return MountDrawing(lines=_grid_lines(grid), points=_no_points(), extent=max(self.size, self.height / 2))
+        return MountDrawing(lines=_grid_lines(grid), points=_no_points(), extent=max(self.size, self.height / 2),
+                            view="cylinder", dims=(self.size, self.height),
+                            normalisation=f"a = {_mm(self.size)}: the cylinder radius (height h = "
+                                          f"{_mm(self.height)}; bounding radius {_mm(self.radius)})")
 
     def residual(self, positions):
         p = np.asarray(positions, dtype=float)
@@ -815,7 +903,18 @@ class Sites(Mount):
 
     def drawing(self) -> MountDrawing:
         pts = np.array(self.sites.points if self.sites is not None else (), dtype=float).reshape(-1, 3)
-        return MountDrawing(lines=(), points=pts, extent=float(np.max(np.abs(pts))) if pts.size else self.size)
+        extent = float(np.max(np.abs(pts))) if pts.size else self.size
+        norm = f"a = {_mm(self.size)}: the problem's normalising length"
+        if pts.size:
+            norm += f" (bounding radius of the sites {_mm(self.radius)})"
+            lo, hi = pts.min(axis=0), pts.max(axis=0)
+            half, centre = (hi - lo) / 2, (hi + lo) / 2
+            tol = 1e-9 * max(extent, self.size)
+            on_box = np.any(np.abs(np.abs(pts - centre) - half) <= tol, axis=1)
+            if np.all(half > tol) and np.all(on_box):  # every site on the surface of its bounding box: a housing
+                return MountDrawing(lines=(), points=pts, extent=extent, view="box", dims=tuple(map(float, half)),
+                                    centre=tuple(map(float, centre)), normalisation=norm)
+        return MountDrawing(lines=(), points=pts, extent=extent, normalisation=norm)
 
     def residual(self, positions):
         p = np.asarray(positions, dtype=float)
