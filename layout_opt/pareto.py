@@ -313,16 +313,19 @@ def _point(problem, sc, theta, setup, method, bound, status, msg, t0, objectives
 
 
 def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options: dict | None = None,
-                extra_starts: tuple[Layout, ...] = ()) -> ParetoResult:
+                extra_starts: tuple[Layout, ...] = (), progress=None) -> ParetoResult:
     """Epsilon-constraint front of two terms (module docstring). ``setup``: the sensitivity setup.
 
     ``extra_starts``: layouts (e.g. the reference layouts) on the problem's mount, used as additional
     starts of both anchors and of every epsilon point; those that do not fit the mount are skipped.
+    ``progress(done, total, what)`` is called after each point (anchor, weighted, epsilon, refinement).
     """
     if spec.sweep:
-        return sweep_front(problem, spec, setup=setup, options=options)
+        return sweep_front(problem, spec, setup=setup, options=options, progress=progress)
     if len(spec.objectives) == 3:
-        return _trace3(problem, spec, setup=setup, options=options, extra_starts=extra_starts)
+        return _trace3(problem, spec, setup=setup, options=options, extra_starts=extra_starts, progress=progress)
+    tick = progress or (lambda done, total, what: None)
+    total = 2 + spec.weighted + max(spec.points - 2, 0) + spec.refine
     _one_piece(problem)  # ValueError for several pieces (model 9, cube, symmetry)
     t_start = time.perf_counter()
     f1, f2 = spec.objectives
@@ -365,13 +368,14 @@ def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
             computed.append(_point(problem, sc_a, th, setup, f"anchor {a} (lexicographic)", None, st2, msg2, t0,
                                    spec.objectives))
         anchors[a] = th
+        tick(main_i + 1, total, f"anchor {a}")
     hi = math.sqrt(sc_a.term_at(anchors[f1])[f2])
     lo = math.sqrt(sc_a.term_at(anchors[f2])[f2])
     seeds: list[np.ndarray] = []
     if spec.weighted:
         n1 = sc_a.term_at(anchors[f1])[f1]
         n2 = sc_a.term_at(anchors[f2])[f2]
-        for lam in np.linspace(0, 1, spec.weighted + 2)[1:-1]:
+        for j, lam in enumerate(np.linspace(0, 1, spec.weighted + 2)[1:-1]):
             t0 = time.perf_counter()
             w = ((1 - lam) / n1, lam / n2)
             th, st, msg = _best_of(sc_a, [anchors[f1], anchors[f2]] + randoms(spec.starts), w, (big, big))
@@ -379,8 +383,12 @@ def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
                 seeds.append(th)
                 computed.append(_point(problem, sc_a, th, setup, f"weighted {lam:.3g}", None, st, msg, t0,
                                        spec.objectives))
+            tick(3 + j, total, f"weighted {lam:.3g}")
     prev = anchors[f1]
     collapsed = hi - lo <= 1e-9 * max(1.0, hi)
+    done = 2 + spec.weighted
+    if collapsed:
+        total = done
     if spec.spacing == "log":
         grid = np.geomspace(hi, lo, spec.points) if lo > 0 else np.linspace(hi, lo, spec.points)
     else:
@@ -389,6 +397,8 @@ def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
         t0 = time.perf_counter()
         warm = [prev] + [s for s in seeds if math.sqrt(sc_a.term_at(s)[f2]) <= eps]
         th, st, msg = _best_of(sc_a, warm + randoms(spec.starts), (1.0, 0.0), (big, eps**2))
+        done += 1
+        tick(done, total, f"epsilon {f2} <= {eps:.4g}")
         if th is None:
             continue
         prev = th
@@ -407,6 +417,8 @@ def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
         t0 = time.perf_counter()
         warm = [np.asarray(a.theta), np.asarray(b.theta)]
         th, st, msg = _best_of(sc_a, warm + randoms(spec.starts), (1.0, 0.0), (big, eps**2))
+        done += 1
+        tick(done, total, f"refine {f2} <= {eps:.4g}")
         if th is None:
             break
         computed.append(_point(problem, sc_a, th, setup, "epsilon (refine)", float(eps), st, msg, t0,
@@ -421,7 +433,7 @@ def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
                         computed=tuple(computed), time_s=time.perf_counter() - t_start, notes=tuple(notes))
 
 
-def _trace3(problem: DesignProblem, spec: FrontSpec, *, setup, options, extra_starts) -> ParetoResult:
+def _trace3(problem: DesignProblem, spec: FrontSpec, *, setup, options, extra_starts, progress=None) -> ParetoResult:
     """Three objectives: minimise f1 subject to f2 <= e2, f3 <= e3 on a grid between the anchors' values.
 
     Anchors minimise each term alone (multi-start); each of f2, f3 gets k = ceil(sqrt(points)) bounds
@@ -430,6 +442,7 @@ def _trace3(problem: DesignProblem, spec: FrontSpec, *, setup, options, extra_st
     bounds conflict) are skipped. The non-dominated filter is the same m-dimensional one.
     """
     t_start = time.perf_counter()
+    tick = progress or (lambda done, total, what: None)
     f1, f2, f3 = spec.objectives
     _one_piece(problem)
     sc = _Scalarised(problem, (f1, f2, f3), (f1, f2, f3), setup, dict(options or {}))
@@ -455,6 +468,7 @@ def _trace3(problem: DesignProblem, spec: FrontSpec, *, setup, options, extra_st
             raise RuntimeError(f"no feasible start minimising {name}")
         anchors.append(th)
         computed.append(_point(problem, sc, th, setup, f"anchor {name}", None, st, msg, t0, spec.objectives))
+        tick(i + 1, 3 + max(2, math.ceil(math.sqrt(spec.points))) ** 2, f"anchor {name}")
     k = max(2, math.ceil(math.sqrt(spec.points)))
     terms = [sc.term_at(th) for th in anchors]
     grids = []
@@ -463,11 +477,14 @@ def _trace3(problem: DesignProblem, spec: FrontSpec, *, setup, options, extra_st
         hi = math.sqrt(max(t[name] for t in terms))
         grids.append(np.linspace(hi, lo, k + 1)[:-1] if hi > lo * (1 + 1e-9) else np.array([hi]))
     prev = anchors[0]
+    done, total = 3, 3 + len(grids[0]) * len(grids[1])
     for e2 in grids[0]:
         for e3 in grids[1]:
             t0 = time.perf_counter()
             th, st, msg = _best_of(sc, [prev] + anchors + randoms(spec.starts), (1.0, 0.0, 0.0),
                                    (big, e2**2, e3**2))
+            done += 1
+            tick(done, total, f"cell {f2} <= {e2:.4g}, {f3} <= {e3:.4g}")
             if th is None:
                 continue
             prev = th
@@ -482,8 +499,8 @@ def _trace3(problem: DesignProblem, spec: FrontSpec, *, setup, options, extra_st
                         computed=tuple(computed), time_s=time.perf_counter() - t_start, notes=tuple(notes))
 
 
-def sweep_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options: dict | None = None
-                ) -> ParetoResult:
+def sweep_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options: dict | None = None,
+                progress=None) -> ParetoResult:
     """A front against a design variable: for each value of ``n`` or ``size``, minimise the term.
 
     ``n``: the problem with N = value (multi-start), minimising the term (GDOP vs cost).
@@ -500,7 +517,8 @@ def sweep_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
     rng = np.random.default_rng(spec.seed)
     computed = []
     prev = None
-    for val in spec.values:
+    tick = progress or (lambda done, total, what: None)
+    for step, val in enumerate(spec.values):
         t0 = time.perf_counter()
         if var == "n":
             prob = dataclasses.replace(problem, n=int(val))
@@ -513,6 +531,7 @@ def sweep_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
         if prev is not None and var == "size":
             starts.insert(0, prev)  # same parameterisation shape: warm start from the neighbour
         th, st, msg = _best_of(sc, starts, (1.0,), ())
+        tick(step + 1, len(spec.values), f"{var} = {val:g}")
         if th is None:
             continue
         prev = th

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 
 from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json
 from ..report import fmt
+from .progress import Progress
 
 HELP = "price of isolability: best GDOP over N with and without 'every single fault isolable' (min parity angle)"
 
@@ -56,15 +56,15 @@ def run(args: argparse.Namespace) -> int:
     if args.starts < 1:
         raise InputError(f"--starts: expected a positive integer, got {args.starts}")
     out = check_output_dir(args.out, force=args.force)
-    show = not args.quiet and sys.stderr.isatty()
+    bar = Progress(len(ns) * (1 + len(angles)), "isolability", unit="cells", enabled=not args.quiet)
 
     def progress(r):
-        if show:
-            ang = "none" if r.angle_deg is None else f"{r.angle_deg:g} deg"
-            print(f"  N = {r.n:2d}, min angle {ang:>7}: GDOP {fmt(r.gdop, 6)} ({r.time_s:.1f} s)", file=sys.stderr)
+        ang = "none" if r.angle_deg is None else f"{r.angle_deg:g} deg"
+        bar.update(note=f"last N = {r.n}, min angle {ang}: GDOP {fmt(r.gdop, 6)} ({r.time_s:.1f} s)")
 
-    rows = price_of_isolability(ns, angles, axes=args.axes, model=args.model, starts=args.starts, seed=args.seed,
-                                progress=progress)
+    with bar:
+        rows = price_of_isolability(ns, angles, axes=args.axes, model=args.model, starts=args.starts,
+                                    seed=args.seed, progress=progress)
     data = {"model": args.model, "units": "single", "axes": args.axes, "mount": "sphere", "size": 0.035,
             "starts": args.starts, "seed": args.seed, "solver": "ipopt",
             "rows": [r.__dict__ for r in rows]}

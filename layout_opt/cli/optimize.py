@@ -15,6 +15,7 @@ from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path, write_layout
 from ..optimize import optimize, stationarity
 from ..optimize.serialize import result_dict, stationarity_dict
+from .progress import Progress
 
 HELP = "optimise a layout for a problem YAML (multi-start, exact derivatives) and certify it"
 
@@ -39,24 +40,22 @@ def configure(p: argparse.ArgumentParser) -> None:
 
 
 class _Bar:
-    """A one-line progress bar over starts on stderr."""
+    """The progress over starts (:class:`~layout_opt.cli.progress.Progress`: a bar on a terminal, a line every
+    few seconds when stderr is piped), called by the optimiser after each finished start."""
 
-    def __init__(self, enabled: bool):
+    def __init__(self, enabled: bool, total: int = 1):
+        self.progress = Progress(total, "optimize", unit="starts", enabled=enabled)
         self.enabled = enabled
         self.best = math.inf
 
     def __call__(self, done: int, total: int, res) -> None:
-        if not self.enabled:
-            return
-        width = 30
-        fill = int(width * done / total)
+        self.progress.total = max(total, 1)
         self.best = min(self.best, res.objective)
         val = f"{self.best:.9g}" if math.isfinite(self.best) else "none yet"
-        sys.stderr.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {done}/{total} starts, best {val}, "
-                         f"last {res.status}   ")
-        if done == total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
+        self.progress.update(done, note=f"best {val}, last {res.status}")
+
+    def close(self) -> None:
+        self.progress.close()
 
 
 def run(args: argparse.Namespace) -> int:
@@ -91,11 +90,12 @@ def run(args: argparse.Namespace) -> int:
             entry.update(fits=False, reason=str(exc))
         references.append(entry)
 
-    bar = _Bar(not args.quiet and sys.stderr.isatty())
-    result = optimize(problem, solver=name, options=options, starts=starts, seed=seed, workers=workers,
-                      progress=bar)
-    if bar.enabled and result.partial:
-        sys.stderr.write("\n")
+    bar = _Bar(not args.quiet, 1 if problem.mounting.enumerated else starts)
+    try:
+        result = optimize(problem, solver=name, options=options, starts=starts, seed=seed, workers=workers,
+                          progress=bar)
+    finally:
+        bar.close()
     if result.best_layout is not None:  # the layout file records the model it was designed for
         result = dataclasses.replace(result, best_layout=result.best_layout.with_meta(design_model=problem.model))
     data = result_dict(result, references=references)
@@ -123,7 +123,8 @@ def _write(out: Path, result, data: dict, *, force: bool = False) -> None:
             write_layout(tmp / "layout.yaml", result.best_layout)
             title = (f"{result.problem.name}: best of {len(result.starts)} starts, "
                      f"{result.problem.objective_name} = {result.best.objective:.6f} (model {result.problem.model})")
-            save_figure(layout_figure(result.best_layout, title=title, mount=result.problem.mounting),
+            save_figure(layout_figure(result.best_layout, title=title, mount=result.problem.mounting,
+                                      min_separation=result.problem.min_separation, keep_out=result.problem.keep_out),
                         tmp / "layout.png")
         save_figure(starts_figure(result), tmp / "starts.png")
 
@@ -134,23 +135,40 @@ def _summary(result, data: dict, out: Path) -> str:
     sym = f", symmetry {prob.symmetry}" if prob.symmetry else ""
     lines = [f"problem {prob.name}: N = {prob.n} {prob.units} ({prob.axes} axes) on {where} = {prob.size:g} m{sym}, "
              f"model {prob.model}, objective {prob.objective_name}"]
-    lines.append(f"solver {result.solver}: {len(result.starts)}/{result.n_starts} starts in {result.time_s:.2f} s"
-                 + (" (PARTIAL)" if result.partial else ""))
+    enumerated = prob.mounting.enumerated
+    if enumerated:
+        k = result.facts.get("selections_evaluated")
+        lines.append(f"solver: exact enumeration of {k if k is not None else 'all'} selections in "
+                     f"{result.time_s:.2f} s" + (" (PARTIAL)" if result.partial else ""))
+    else:
+        lines.append(f"solver {result.solver}: {len(result.starts)}/{result.n_starts} starts in {result.time_s:.2f} s"
+                     + (" (PARTIAL)" if result.partial else ""))
     counts: dict[str, int] = {}
     for s in result.starts:
         counts[s.status] = counts.get(s.status, 0) + 1
-    lines.append("status: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
+    if not enumerated:
+        lines.append("status: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
     if result.best is None:
         lines.append("no start reached a finite feasible value")
     else:
         ind = result.best.indices
-        lines.append(f"best: {prob.objective_name} = {result.best.objective:.9f} (start {result.best.index}, "
-                     f"{result.best.piece}); p_gdop {ind['p_gdop']:.6f}, w_gdop {ind['w_gdop']:.6f}, "
+        where = result.best.piece if enumerated else f"start {result.best.index}, {result.best.piece}"
+        lines.append(f"best: {prob.objective_name} = {result.best.objective:.9f} ({where}); "
+                     f"p_gdop {ind['p_gdop']:.6f}, w_gdop {ind['w_gdop']:.6f}, "
                      f"gdop {ind['gdop']:.6f}")
+        if not (len(prob.objective) == 1 and prob.objective[0][1] == 1.0):
+            lines.append(_terms_line(prob, ind, result.best.objective))
+    agree = ""
+    if result.best is not None and not enumerated:
+        at_best = sum(1 for s in result.starts if s.objective - result.best.objective <= prob.certify_tol)
+        agree = f"{at_best} of {len(result.starts)} starts at the best value (within {prob.certify_tol:g})"
     if result.bound is not None:
         lines.append(f"bound {result.bound:.9f}: {'CERTIFIED global optimum' if result.certified else 'not certified'}"
                      + (f", gap {result.gap:.3g}" if result.gap is not None else "")
-                     + f"; {result.success_count} of {len(result.starts)} starts within {prob.certify_tol:g}")
+                     + ("" if enumerated else f"; {result.success_count} of {len(result.starts)} starts within "
+                        f"{prob.certify_tol:g} of the bound") + (f"; {agree}" if agree else ""))
+    elif agree:
+        lines.append(f"no closed-form bound for this objective; {agree}")
     for ref in data["references"]:
         if ref.get("fits"):
             verdict = "stationary" if ref["stationary"] else "NOT stationary"
@@ -177,3 +195,17 @@ def _summary(result, data: dict, out: Path) -> str:
         lines.append(f"note: {note}")
     lines.append(f"written: {out}/result.json, layout.yaml, layout.png, starts.png")
     return "\n".join(lines)
+
+
+def _terms_line(prob, indices: dict, value: float) -> str:
+    """Each term of a weighted objective at the best layout: its value, weight and share of the sum."""
+    from ..terms import TERMS
+
+    parts = []
+    for k, w in prob.objective:
+        v = indices.get(k)
+        if v is None:
+            continue
+        unit = "" if TERMS[k].unit == "1" else f" {TERMS[k].unit}"
+        parts.append(f"{k} {v:.6g}{unit} (weight {w:g}, contributes {w * v * v:.6g})")
+    return f"weighted objective = sum of weight x term^2 = {value:.9g}: " + ", ".join(parts)

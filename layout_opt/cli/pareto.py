@@ -38,6 +38,7 @@ from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, write_layout
 from ..model import lower_bounds
 from ..pareto import SWEEP_ONLY, SWEEPS, TERMS, FrontSpec, ParetoResult, angular_error, term_values, trace_front
+from .progress import Progress
 
 HELP = "trace a Pareto front of two objectives (epsilon constraint, warm starts, multi-start)"
 DIGITS = 9
@@ -66,6 +67,7 @@ def configure(p: argparse.ArgumentParser) -> None:
                         "(its other files are kept)")
     p.add_argument("--points", type=int, metavar="K", help="epsilon points (overrides the file)")
     p.add_argument("--starts", type=int, metavar="K", help="random starts per point (overrides the file)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
 def load_pareto_problem(path: str | Path):
@@ -126,8 +128,22 @@ def run(args: argparse.Namespace) -> int:
     if args.starts is not None:
         spec = dataclasses.replace(spec, starts=args.starts)
     extra = tuple(load_layout(p) for p in refs) if ref_starts else ()
+    if spec.sweep:  # the points trace_front computes (it reports the exact count as it goes)
+        steps = len(spec.values)
+    elif len(spec.objectives) == 3:
+        steps = 3 + max(2, math.ceil(math.sqrt(spec.points))) ** 2
+    else:
+        steps = 2 + spec.weighted + max(spec.points - 2, 0) + spec.refine
+    bar = Progress(steps, "pareto", unit="points", enabled=not args.quiet)
+
+    def progress(done, total, what):
+        bar.total = max(total, 1)
+        bar.update(done, note=f"last {what}")
+
     try:
-        result = trace_front(problem, spec, setup=setup, options=options, extra_starts=extra)
+        with bar:
+            result = trace_front(problem, spec, setup=setup, options=options, extra_starts=extra,
+                                 progress=progress)
     except ValueError as exc:  # e.g. a problem with several pieces
         raise InputError(str(exc), file=str(args.problem)) from None
     data = front_data(result, refs, setup)

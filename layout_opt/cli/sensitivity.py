@@ -59,6 +59,8 @@ def run(args: argparse.Namespace) -> int:
     mc = monte_carlo(layout, model, errors, states, samples=samples, rng=seed)
     fo = first_order(layout, model, errors, states)
     bound = first_order_remainder_bound(layout, model, errors, states)
+    setup = spec.to_setup()
+    term = _objective_term(layout, model, setup)
     data = {
         "layout": layout.name,
         "layout_status": layout.meta.get("status"),
@@ -94,6 +96,7 @@ def run(args: argparse.Namespace) -> int:
             "mse_remainder_bound_linear": bound[0],
             "mse_remainder_bound_angular": bound[1],
         },
+        "objective_term": term,
         "seconds": mc.seconds,
     }
     if args.json:
@@ -101,6 +104,22 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(_table(data))
     return 0
+
+
+def _objective_term(layout, model: str, setup) -> dict:
+    """The scalar the optimiser uses for the ``sensitivity`` term, at this layout: sqrt(w_l E|e_f|^2 + w_a a^2
+    E|e_alpha|^2) [m/s^2] by the section's method (first order, or the sample average over its fixed draws),
+    evaluated with the optimiser's own compiled function (:func:`layout_opt.sensitivity.sensitivity_objective`)."""
+    import numpy as np
+
+    from ..sensitivity import sensitivity_objective
+
+    f = sensitivity_objective(layout.n, layout.size, model, setup)
+    value = float(np.asarray(f(layout.positions, layout.axes)).item())
+    wl, wa = setup.weights
+    return {"value": math.sqrt(max(value, 0.0)), "squared": value, "unit": "m/s^2", "method": setup.method,
+            "saa_samples": setup.saa_samples if setup.method == "saa" else None, "weights": {"linear": wl,
+            "angular": wa}, "model": model}
 
 
 def _table(d: dict) -> str:
@@ -125,6 +144,11 @@ def _table(d: dict) -> str:
     for k, c in d["components"].items():
         unit = "[m/s^2]" if k.startswith("f") else "[rad/s^2]"
         lines.append(f"{k + '  ' + unit:<22}{c['rms']:>18.5g}{'':>12}{c['first_order_rms']:>14.5g}")
+    t = d["objective_term"]
+    how = "first order" if t["method"] == "analytic" else f"sample average over {t['saa_samples']} fixed draws"
+    lines += ["", f"objective term 'sensitivity' (what optimize and pareto minimise): sqrt({t['weights']['linear']:g} "
+              f"E|e_f|^2 + {t['weights']['angular']:g} a^2 E|e_w'|^2) = {t['value']:.5g} m/s^2 ({how}, model "
+              f"{t['model']})"]
     fo = d["first_order"]
     if fo["mse_remainder_bound_linear"] is not None:
         lines.append("")

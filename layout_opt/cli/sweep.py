@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from dataclasses import asdict
 from pathlib import Path
 
 from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, dump_yaml
+from .progress import Progress
 
 HELP = "run a sweep of problems (e.g. N = 9..18 per mount/units) and tabulate best indices, bounds, certificates"
 
@@ -31,15 +31,14 @@ def run(args: argparse.Namespace) -> int:
     spec = load_sweep(args.sweep)
     out = Path(args.out) if args.out else Path("results") / "sweep" / spec.name
     check_output_dir(out, force=args.force)
-    show = not args.quiet and sys.stderr.isatty()
+    bar = Progress(len(spec.tasks), "sweep", unit="problems", enabled=not args.quiet)
 
     def progress(done, total, row):
-        if show:
-            mark = "certified" if row.certified else f"gap {row.gap:.3g}" if row.gap is not None else "no bound"
-            sys.stderr.write(f"[{done}/{total}] {row.name}: gdop {row.gdop:.6f} ({mark}), {row.time_s:.1f} s\n")
-            sys.stderr.flush()
+        mark = "certified" if row.certified else f"gap {row.gap:.3g}" if row.gap is not None else "no bound"
+        bar.update(done, note=f"last {row.name}: gdop {row.gdop:.6f} ({mark}), {row.time_s:.1f} s")
 
-    result = run_sweep(spec, workers=args.workers, progress=progress)
+    with bar:
+        result = run_sweep(spec, workers=args.workers, progress=progress)
     write_sweep(out, result, force=args.force)
     n_cert = sum(r.certified for r in result.rows)
     print(f"sweep {result.name}: {len(result.rows)} problems in {result.time_s:.1f} s ({result.executor}); "
