@@ -76,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
         from ..plots import save_figure
         from ..plots.redundancy import isolability_price_figure
 
-        save_figure(isolability_price_figure(rows, model=args.model), tmp / "price.png")
+        save_figure(isolability_price_figure(rows, model=args.model, size=data["size"]), tmp / "price.png")
     if args.json:
         print(dump_json(data), end="")
     else:
