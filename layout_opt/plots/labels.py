@@ -17,6 +17,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from matplotlib.text import Text
 
 __all__ = ["LABEL_GID", "place_labels", "label_boxes", "overlapping_pairs", "boxes_over_points"]
 
@@ -164,15 +165,17 @@ def place_labels(ax, anchors, texts: Sequence[str], *, obstacles=None, fixed_box
 
 
 # -- checks (used by the tests; they measure what was drawn) --------------------------------------------
-def label_boxes(fig) -> list[tuple[object, np.ndarray]]:
-    """(axes, box (x0, y0, x1, y1) [px]) of every placed label of ``fig``, measured after a draw."""
-    fig.canvas.draw()
+def label_boxes(fig, *, draw: bool = True) -> list[tuple[object, np.ndarray]]:
+    """(axes, box (x0, y0, x1, y1) [px]) of every placed label of ``fig``, measured after a draw (``draw``
+    False: the figure was drawn already)."""
+    if draw:
+        fig.canvas.draw()
     rend = _renderer(fig)
     out = []
     for ax in fig.axes:
         for t in ax.texts:
             if t.get_gid() == LABEL_GID:
-                bb = t.get_window_extent(rend)
+                bb = Text.get_window_extent(t, rend)  # the text only (an Annotation adds its leader line)
                 out.append((ax, np.array([bb.x0, bb.y0, bb.x1, bb.y1])))
     return out
 
