@@ -121,7 +121,9 @@ def _write(out: Path, result, data: dict, *, force: bool = False) -> None:
         atomic_write_text(tmp / "result.json", dump_json(data))
         if result.best_layout is not None:
             write_layout(tmp / "layout.yaml", result.best_layout)
-            title = (f"{result.problem.name}: best of {len(result.starts)} starts, "
+            how = (f"exact enumeration of {result.facts.get('selections_evaluated')} selections"
+                   if result.problem.mounting.enumerated else f"best of {len(result.starts)} starts")
+            title = (f"{result.problem.name}: {how}, "
                      f"{result.problem.objective_name} = {result.best.objective:.6f} (model {result.problem.model})")
             save_figure(layout_figure(result.best_layout, title=title, mount=result.problem.mounting,
                                       min_separation=result.problem.min_separation, keep_out=result.problem.keep_out),

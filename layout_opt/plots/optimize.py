@@ -109,6 +109,10 @@ def starts_figure(result) -> Figure:
             st.legend(h + h2, lab + lab2, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -1.3), ncol=2,
                       frameon=False)
     for st in strips:
+        if n <= 12:
+            st.set_xticks(range(1, n + 1))
+        else:
+            st.xaxis.set_major_locator(MaxNLocator(integer=True, min_n_ticks=1))
         st.set_ylim(-1, 1)
         st.yaxis.set_major_locator(NullLocator())
         st.set_ylabel("no feasible\nvalue", fontsize=7, rotation=0, ha="right", va="center")
@@ -125,7 +129,12 @@ def starts_figure(result) -> Figure:
                  for k, _ in prob.objective if k in result.best.indices]
         ax.set_title("best start: " + ", ".join(parts), fontsize=9)
     norm = prob.mounting.drawing().normalisation or f"a = {prob.size * 1e3:g} mm"
-    head = (f"{prob.name}: {result.solver}, {len(result.starts)} starts (seed {result.seed}); "
+    if prob.mounting.enumerated:
+        k = result.facts.get("selections_evaluated")
+        run = f"exact enumeration of {k if k is not None else 'all'} selections (one optimum, no starts)"
+    else:
+        run = f"{result.solver}, {len(result.starts)} starts (seed {result.seed})"
+    head = (f"{prob.name}: {run}; "
             + (f"{result.success_count} reach the bound within {prob.certify_tol:g}" if bound is not None
                else f"{sum(1 for v in values if v - best <= prob.certify_tol)} within {prob.certify_tol:g} of the best"
                if values else "no feasible start")
