@@ -65,7 +65,7 @@ COMMANDS = {  # argv before --out, and the computation that must not start
     "optimize": (["optimize", str(ROOT / "problems" / "cube-single-12.yaml")], "layout_opt.cli.optimize.optimize"),
     "pareto": (["pareto", str(ROOT / "problems" / "pareto" / "gdop-n.yaml")], "layout_opt.cli.pareto.trace_front"),
     "sweep": (["sweep", str(ROOT / "problems" / "sweeps" / "design-card.yaml")], "layout_opt.sweep.run_sweep"),
-    "redundancy": (["redundancy", str(LAYOUT)], "layout_opt.cli.redundancy.parity_analysis"),
+    "redundancy": (["redundancy", str(LAYOUT)], "layout_opt.cli.redundancy.analyse"),
     "paper": (["paper"], "layout_opt.cli.paper.paper_outputs"),
     "isolability": (["isolability", "--n", "9"], "layout_opt.isolability.price_of_isolability"),
     "bench": (["bench", "--quick"], "layout_opt.benchmarks.runner.run_bench"),

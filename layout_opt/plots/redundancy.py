@@ -29,11 +29,13 @@ def parity_angle_figure(cos: np.ndarray, names: list[str] | tuple[str, ...], *, 
     ang = np.degrees(np.arccos(c))
     np.fill_diagonal(ang, np.nan)  # a sensor with itself: not a pair
     n = len(names)
-    fig = new_figure(0.42 * n + 3.0, 0.38 * n + 2.2)
+    # at most 16 x 15 inches whatever N (N = 1000 would otherwise ask for a 2-gigapixel image)
+    fig = new_figure(min(0.42 * n + 3.0, 16.0), min(0.38 * n + 2.2, 15.0))
     ax = fig.add_subplot(1, 1, 1)
     im = ax.imshow(ang, cmap="viridis", vmin=0.0, vmax=90.0)
-    ax.set_xticks(range(n), labels=list(names), rotation=90)
-    ax.set_yticks(range(n), labels=list(names))
+    if n <= 60:
+        ax.set_xticks(range(n), labels=list(names), rotation=90)
+        ax.set_yticks(range(n), labels=list(names))
     if n <= 20:
         for i in range(n):
             for j in range(n):
@@ -82,13 +84,14 @@ def failure_figure(data: dict) -> Figure:
         ax.yaxis.set_major_locator(LogLocator(base=10, subs=subs))
         ax.yaxis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
         ax.yaxis.set_minor_formatter(NullFormatter())
-    ax.set_xticks(ks)
+    if len(ks) <= 30:  # a table of hundreds of k (large N) keeps automatic ticks
+        ax.set_xticks(ks)
     ax.grid(alpha=0.3)
     ax2 = ax.twinx()
     ax2.bar(ks, frac, color="0.6", alpha=0.35, width=0.6, label="solvable fraction of patterns")
     ax2.set_ylabel("solvable fraction of the C(N, k) patterns")
     ax2.set_ylim(0, 1.05)
-    for k, fr in zip(ks, frac, strict=True):
+    for k, fr in zip(ks, frac, strict=True) if len(ks) <= 30 else ():
         if fr == 0:
             ax2.text(k, 0.02, "none\nsolvable", ha="center", va="bottom", fontsize=7, color="0.35")
     ax.set_zorder(ax2.get_zorder() + 1)
