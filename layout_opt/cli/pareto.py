@@ -24,6 +24,7 @@ layouts), DIR/layouts/point_XX.yaml, DIR/front.png and DIR/gallery.png (three la
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 from ..config.layout_file import load_layout
@@ -33,6 +34,7 @@ from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_jso
 from ..model import lower_bounds
 from ..pareto import ParetoResult, trace_front
 from ..studies.pareto_front import front_csv, front_data, summary_text
+from .progress import Progress
 
 HELP = "trace a Pareto front of two objectives (epsilon constraint, warm starts, multi-start)"
 
@@ -45,6 +47,7 @@ def configure(p: argparse.ArgumentParser) -> None:
                         "(its other files are kept)")
     p.add_argument("--points", type=int, metavar="K", help="epsilon points (overrides the file)")
     p.add_argument("--starts", type=int, metavar="K", help="random starts per point (overrides the file)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -62,9 +65,22 @@ def run(args: argparse.Namespace) -> int:
         spec = dataclasses.replace(spec, starts=args.starts)
     refs = [(str(p), load_layout(p)) for p in refs]  # (file as given, layout)
     extra = tuple(lay for _, lay in refs) if ref_starts else ()
+    if spec.sweep:  # the points trace_front computes (it reports the exact count as it goes)
+        steps = len(spec.values)
+    elif len(spec.objectives) == 3:
+        steps = 3 + max(2, math.ceil(math.sqrt(spec.points))) ** 2
+    else:
+        steps = 2 + spec.weighted + max(spec.points - 2, 0) + spec.refine
+    bar = Progress(steps, "pareto", unit="points", enabled=not args.quiet)
+
+    def progress(done, total, what):
+        bar.total = max(total, 1)
+        bar.update(done, note=f"last {what}")
+
     try:
-        result = trace_front(problem, spec, setup=setup, options=dict(solver.options), extra_starts=extra,
-                             solver=solver.name)
+        with bar:
+            result = trace_front(problem, spec, setup=setup, options=dict(solver.options), extra_starts=extra,
+                                 solver=solver.name, progress=progress)
     except ValueError as exc:  # e.g. a problem with several pieces
         raise InputError(str(exc), file=str(args.problem)) from None
     data = front_data(result, refs, setup)
