@@ -12,12 +12,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from layout_opt.cli.main import main
-from layout_opt.cli.verify import verify_table
 from layout_opt.config.layout_file import load_layout
 from layout_opt.config.problem import load_problem_file
 from layout_opt.config.sensitivity import sensitivity_from_mapping
 from layout_opt.model import Layout, evaluate_model
 from layout_opt.problem import DesignProblem
+from layout_opt.studies.verify_tables import verify_table
 from layout_opt.verify import Tolerances, kkt_conditions, verification_dict, verify
 
 ROOT = Path(__file__).resolve().parents[1]
