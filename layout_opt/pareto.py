@@ -201,7 +201,7 @@ def term_expressions(problem: DesignProblem, x, u, names, setup=None) -> dict[st
     """SX expressions T (squared terms) of ``names`` at X = r / a, U (N x 3 SX), by their registry entries
     (the three indices from one Schur complement, :func:`layout_opt.symbolic.index_traces`)."""
     ctx = TermContext(model=problem.compiled_model, size=problem.size, n=problem.n, units=problem.units,
-                      sensitivity=setup)
+                      sensitivity=setup, crb=problem.crb_spec)
     out: dict[str, Any] = {}
     if any(k in INDEX_NAMES for k in names):
         tr = index_traces(x, u, ctx.model)
@@ -220,7 +220,8 @@ def term_values(problem: DesignProblem, layout: Layout, setup=None) -> dict[str,
     registry entry's ``value`` (layout_opt.terms) available for the problem's model, N and ``setup``
     (the three effective indices always; ``sensitivity`` when ``setup`` is given; ``worst_failure_gdop``,
     the exact max, when N exceeds the model's unknowns; ``rate_gdop`` for model 12)."""
-    ctx = TermContext(model=problem.model, size=problem.size, n=layout.n, units=problem.units, sensitivity=setup)
+    ctx = TermContext(model=problem.model, size=problem.size, n=layout.n, units=problem.units, sensitivity=setup,
+                      crb=problem.crb_spec)
     return registry_values(layout, ctx)
 
 

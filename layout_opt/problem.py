@@ -99,6 +99,9 @@ class DesignProblem:
         Epsilon constraints term <= max (imposed as T - max^2 <= 0).
     sensitivity : str or None
         The validated ``sensitivity:`` section as JSON (hashable), needed by the ``sensitivity`` term.
+    crb : str or None
+        The validated ``crb:`` section as JSON (hashable; :meth:`CRBTermSpec.to_dict
+        <layout_opt.crb.worst.CRBTermSpec.to_dict>` keys), needed by ``crb_worst`` and ``crb_f_alpha_worst``.
     isolable : (float, float) or None
         "Every single fault isolable": (smallest angle between parity vectors [deg], smallest
         detectability P_ii) as smooth constraints (layout_opt.redundancy.isolability_function).
@@ -134,6 +137,7 @@ class DesignProblem:
     certify_tol: float = 1e-6
     description: str = field(default="", compare=False)
     sensitivity: str | None = None
+    crb: str | None = None
     isolable: tuple[float, float] | None = None
     half_width: float | None = None
     height: float | None = None
@@ -203,16 +207,34 @@ class DesignProblem:
                 f"got n = {self.n}", key="constraints")
         if self.isolable is not None and not 0 < self.isolable[0] < 90:
             raise ProblemError(f"min_angle_deg must be in (0, 90), got {self.isolable[0]!r}", key="constraints")
+        if self.crb is not None:
+            try:
+                spec = self.crb_spec
+            except (ValueError, TypeError) as exc:
+                raise ProblemError(f"invalid crb section: {exc}", key="crb") from None
+            if isinstance(spec.sigma, tuple) and len(spec.sigma) != self.n:
+                raise ProblemError(f"sigma lists {len(spec.sigma)} noise levels; the problem has n = {self.n} "
+                                   "sensing axes (give one number or one per axis)", key="crb.sigma")
+
+    @property
+    def crb_spec(self):
+        """The :class:`~layout_opt.crb.worst.CRBTermSpec` of the ``crb:`` section (None without one)."""
+        if self.crb is None:
+            return None
+        from .crb.worst import crb_spec_from_json
+
+        return crb_spec_from_json(self.crb)
 
     def term_context(self, *, setup: bool = True) -> TermContext:
         """The :class:`~layout_opt.terms.TermContext` of this problem (its model, size, N, units and, with
-        ``setup``, the sensitivity setup of its section; without, the section's JSON text)."""
+        ``setup``, the sensitivity setup and the CRB spec of its sections; without, the sections' JSON text)."""
         st = self.sensitivity
         if setup and self.sensitivity is not None:
             from .symbolic import sensitivity_setup_from_json
 
             st = sensitivity_setup_from_json(self.sensitivity)
-        return TermContext(model=self.model, size=self.size, n=self.n, units=self.units, sensitivity=st)
+        return TermContext(model=self.model, size=self.size, n=self.n, units=self.units, sensitivity=st,
+                           crb=self.crb_spec if setup else self.crb)
 
     def _check_model(self) -> None:
         m, units, axes = self.model, self.units, self.axes
@@ -413,6 +435,8 @@ class DesignProblem:
         out = []
         if self.sensitivity is not None:
             out.append(("sensitivity", self.sensitivity))
+        if self.crb is not None:
+            out.append(("crb", self.crb))
         if self.isolable is not None:
             out.append(("isolable", self.isolable))
         if self.mount_constraints.active and self.mount != "sites":
@@ -593,6 +617,7 @@ class DesignProblem:
             + ([{"isolable": {"min_angle_deg": self.isolable[0], "min_detectability": self.isolable[1]}}]
                if self.isolable is not None else []),
             "sensitivity": None if self.sensitivity is None else json.loads(self.sensitivity),
+            "crb": None if self.crb is None else json.loads(self.crb),
             "certify_tol": self.certify_tol,
             "mount_parameters": self._mount_dict(),
             "bounding_radius": self.mount_radius,

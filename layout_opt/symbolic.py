@@ -63,9 +63,11 @@ def extra_term_traces(x, u, model: str, size: float, names, extras: dict) -> dic
     """SX expressions of the requested extra terms (see EXTRA_TERMS) at X = r/a, U, by their registry
     entries (:mod:`layout_opt.terms`).
 
-    ``extras`` holds what they need: ``sensitivity_setup`` (a SensitivitySetup) for ``sensitivity``.
+    ``extras`` holds what they need: ``sensitivity_setup`` (a SensitivitySetup) for ``sensitivity``, ``crb``
+    (a CRBTermSpec) for the worst-case Cramér-Rao terms.
     """
-    ctx = TermContext(model=model, size=float(size), n=int(x.shape[0]), sensitivity=extras.get("sensitivity_setup"))
+    ctx = TermContext(model=model, size=float(size), n=int(x.shape[0]), sensitivity=extras.get("sensitivity_setup"),
+                      crb=extras.get("crb"))
     return {k: TERMS[k].symbolic(x, u, ctx) for k in names if k in EXTRA_TERMS}
 
 
@@ -153,8 +155,8 @@ def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
     """Build and compile the objective sum_k w_k T_k and constraints T_j - max_j^2 <= 0.
 
     T_k is the squared index (trace) of term k (INDEX_NAMES, or EXTRA_TERMS built from ``extras``).
-    ``extras`` is hashable data: ``(("sensitivity", json_of_section), ("isolable", (deg, detect)),
-    ("mount", MountConstraints))``.
+    ``extras`` is hashable data: ``(("sensitivity", json_of_section), ("crb", json_of_section),
+    ("isolable", (deg, detect)), ("mount", MountConstraints))``.
     Cached per process (all arguments are hashable frozen data), so a worker compiles once.
     """
     import casadi as ca
@@ -168,6 +170,10 @@ def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
         need = {}
         if "sensitivity" in names:
             need["sensitivity_setup"] = sensitivity_setup_from_json(extra["sensitivity"])
+        if "crb" in extra:  # the crb: section (layout_opt.crb.worst.CRBTermSpec)
+            from .crb.worst import crb_spec_from_json
+
+            need["crb"] = crb_spec_from_json(extra["crb"])
         tr.update(extra_term_traces(x, u, model, param.size, names, need))
     f = sum((w * tr[name] for name, w in objective), ca.SX(0))
     grad = ca.gradient(f, theta)

@@ -47,6 +47,9 @@ class TermContext:
         "single", "dual" or "triaxial" (for bounds).
     sensitivity : object or None
         The :class:`~layout_opt.sensitivity.SensitivitySetup` of the problem's ``sensitivity:`` section.
+    crb : object or None
+        The :class:`~layout_opt.crb.worst.CRBTermSpec` of the problem's ``crb:`` section (omega0, noise,
+        weights, direction set, smoothing), needed by the worst-case Cramér-Rao terms.
     """
 
     model: str
@@ -54,6 +57,7 @@ class TermContext:
     n: int
     units: str = "single"
     sensitivity: Any = None
+    crb: Any = None
 
 
 @dataclass(frozen=True)
@@ -70,6 +74,7 @@ class Term:
     models: tuple[str, ...] = tuple(MODELS)
     needs_sensitivity: bool = False
     needs_redundancy: bool = False
+    needs_crb: bool = False
     index: bool = False  # one of the three GDOP indices (compiled together from the Schur complement)
 
     def unavailable(self, ctx: TermContext) -> str | None:
@@ -82,6 +87,9 @@ class Term:
                     f"{need}, got n = {ctx.n}")
         if self.needs_sensitivity and ctx.sensitivity is None:
             return f"the {self.name} term needs a 'sensitivity:' section (error model and excitation)"
+        if self.needs_crb and ctx.crb is None:
+            return (f"the {self.name} term needs a 'crb:' section (omega [rad/s], sigma [m/s^2], weights, "
+                    "directions)")
         return None
 
 
@@ -167,6 +175,44 @@ def _rate_value(layout, ctx: TermContext) -> float:
     return float(math.sqrt(np.trace(c[6:, 6:]))) if np.linalg.cond(m) < 1e12 else math.inf
 
 
+# -- worst case of the Cramer-Rao bound over the directions of omega ------------------------------------
+# The reported term is the true worst case V = max over unit d of g(omega0 d) (layout_opt.crb.worst:
+# g = w_f tr CRB_f + w_alpha tr CRB_alpha + w_omega tr CRB_omega [SI], or tau_f_alpha [1]), found by
+# true_worst_case (dense hemisphere grid + local refinement). The symbolic T is the square of the
+# smoothed worst case S over the section's direction set, T = S^2, so that T relates to V as every
+# other T to its term (weighted objectives add w T, epsilon constraints read T <= max^2). With the
+# "mean" smoothing (the problem file's default) M^(-1/beta) max_set g <= S <= max_set g <= V, i.e.
+# T <= V^2; with "lse", max_set g <= S <= M^(1/beta) max_set g. The exchange loop of
+# layout_opt.crb.design adds the true worst directions to the set until S and V agree.
+_CRB_MODELS = ("6", "11", "12")  # model 9 layouts read only the rate cross products: blind about body axes
+
+
+def _crb_symbolic(name: str):
+    def build(x, u, ctx: TermContext):
+        from .crb.worst import worst_case_expression
+
+        smooth, _, _ = worst_case_expression(x * float(ctx.size), u, size=float(ctx.size), term=name, spec=ctx.crb)
+        return smooth**2
+
+    return build
+
+
+def _crb_value(name: str):
+    def value(layout, ctx: TermContext) -> float:
+        from .crb.worst import true_worst_case
+
+        return float(true_worst_case(layout, term=name, spec=ctx.crb, n_grid=ctx.crb.check_directions).value)
+
+    return value
+
+
+def _crb_f_alpha_bound(n: int, rho: float, units: str) -> float:
+    # tau_f_alpha >= its model-6 value (docs/crb.md, fact 3) = GDOP^2 with the noise-weighted columns,
+    # whose weights have mean 1: tr A = N, tr D <= rho^2 N, so tau >= 9/N + 9/(rho^2 N) for every unit
+    # kind (the single-axis bound; triads only tighten it with equal noise, which the section may not have)
+    return 9.0 / n + 9.0 / (rho**2 * n)
+
+
 TERMS: dict[str, Term] = {
     "p_gdop": Term("p_gdop", "p''GDOP (effective)", "1",
                    "noise gain of the specific force f: sqrt(tr [S^-1]_ff) with the model's nuisance projected out",
@@ -189,6 +235,20 @@ TERMS: dict[str, Term] = {
     "rate_gdop": Term("rate_gdop", "rate-product GDOP (model 12)", "1",
                       "sqrt(tr [(H^T H)^-1]_qq) over the six angular-rate products (scaled by a): their noise gain",
                       _rate_symbolic, _rate_value, None, models=("12",)),
+    "crb_worst": Term("crb_worst", "worst-case CRB trace sum over the directions of omega",
+                      "m^2/s^4, rad^2/s^4, rad^2/s^2 (weighted sum)",
+                      "max over directions d of w_f tr CRB_f + w_alpha tr CRB_alpha + w_omega tr CRB_omega at "
+                      "omega = omega0 d (SI units, the crb: section's omega0, sigma and weights; estimating f, alpha "
+                      "and omega from one sample); optimised through a smoothed maximum over the section's direction "
+                      "set, reported as the true worst case (grid + refinement); infinite for a layout blind to "
+                      "some rotation", _crb_symbolic("crb_worst"), _crb_value("crb_worst"), None,
+                      models=_CRB_MODELS, needs_crb=True),
+    "crb_f_alpha_worst": Term("crb_f_alpha_worst", "worst-case tau_f_alpha over the directions of omega", "1",
+                              "max over directions d of tau_f_alpha = (tr CRB_f + a^2 tr CRB_alpha) / sigma^2 at omega "
+                              "= omega0 d: the (f, alpha) noise gain with omega estimated too (GDOP^2 when omega is "
+                              "known); smoothed for the solver, reported as the true worst case",
+                              _crb_symbolic("crb_f_alpha_worst"), _crb_value("crb_f_alpha_worst"), _crb_f_alpha_bound,
+                              models=_CRB_MODELS, needs_crb=True),
 }
 
 INDEX_TERMS = tuple(k for k, t in TERMS.items() if t.index)

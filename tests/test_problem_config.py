@@ -44,7 +44,7 @@ def _err(change: dict, *, drop: tuple = ()) -> str:
 CASES = [
     ({"colour": "red"}, "prob.yaml: colour: unknown key (allowed: name, description, n, size, mount, half_width, "
                         "height, sites, symmetry, min_separation, keep_out, max_per_face, max_pieces, units, axes, "
-                        "model, objective, constraints, certify_tol, references, solver, sensitivity, pareto)"),
+                        "model, objective, constraints, certify_tol, references, solver, sensitivity, crb, pareto)"),
     ({"n": 11}, "prob.yaml: n: n = 11 is not a multiple of the unit size 2 (units: dual)"),
     ({"n": 10, "units": "triaxial", "axes": "free", "model": "6"},
      "prob.yaml: n: n = 10 is not a multiple of the unit size 3 (units: triaxial)"),
@@ -100,11 +100,11 @@ CASES = [
      "prob.yaml: max_per_face: max_per_face = 1 leaves room for at most 6 units on the six faces, the problem "
      "has 12"),
     ({"objective": "gdp"},
-     "prob.yaml: objective: expected one of p_gdop, w_gdop, gdop, sensitivity, worst_failure_gdop, rate_gdop or "
-     "{weighted: {index: weight, ...}}, got 'gdp'"),
+     "prob.yaml: objective: expected one of p_gdop, w_gdop, gdop, sensitivity, worst_failure_gdop, rate_gdop, "
+     "crb_worst, crb_f_alpha_worst or {weighted: {index: weight, ...}}, got 'gdp'"),
     ({"objective": {"weighted": {"gdop": 1.0, "p": 2}}},
      "prob.yaml: objective: unknown index 'p' in weighted (allowed: p_gdop, w_gdop, gdop, sensitivity, "
-     "worst_failure_gdop, rate_gdop)"),
+     "worst_failure_gdop, rate_gdop, crb_worst, crb_f_alpha_worst)"),
     ({"objective": {"weighted": {"gdop": 0}}},
      "prob.yaml: objective: expected a positive finite number (weight of gdop), got 0"),
     ({"constraints": [{"index": "w_gdop", "max": 0.9}, {"index": "w_gdop", "max": 1, "limit": 1}]},

@@ -21,12 +21,19 @@ from helpers import (
 )
 
 from layout_opt.config.sensitivity import sensitivity_from_mapping
+from layout_opt.crb.worst import CRBTermSpec, direction_values
 from layout_opt.model import MODELS, Layout, evaluate_model
 from layout_opt.terms import TERMS, TermContext, available, term_values
 
 N = 14  # redundant under every model (12 unknowns at most)
 SIZE = 0.035
 CASES = [pytest.param(name, model, id=f"{name}-m{model}") for name, t in TERMS.items() for model in t.models]
+
+
+# the crb: section of the contract tests: few directions and a coarse check grid keep them fast; unequal
+# weights and per-sensor noise exercise every input of the terms
+CRB = CRBTermSpec(omega=1.5, sigma=tuple(0.01 * (1 + 0.5 * (k % 3)) for k in range(N)), weights=(1.0, 0.5, 2.0),
+                  n_directions=8, beta=30.0, smoothing="mean", check_directions=256)
 
 
 def _context(name: str, model: str, n: int = N) -> TermContext:
@@ -36,7 +43,8 @@ def _context(name: str, model: str, n: int = N) -> TermContext:
                                           "excitation": [{"specific_force": [0.3, -0.2, 0.1],
                                                           "angular_acceleration": [4.0, 2.0, -3.0],
                                                           "angular_velocity": [1.0, 0.5, -0.7]}]}).to_setup()
-    return TermContext(model=model, size=SIZE, n=n, units="single", sensitivity=setup)
+    return TermContext(model=model, size=SIZE, n=n, units="single", sensitivity=setup,
+                       crb=CRB if TERMS[name].needs_crb else None)
 
 
 def _function(name: str, ctx: TermContext) -> ca.Function:
@@ -62,6 +70,12 @@ def test_symbolic_value_equals_numpy_value(name, model):
         val = TERMS[name].value(lay, ctx)
         if name == "worst_failure_gdop":  # log-sum-exp surrogate of max_i GDOP_(-i)^2 with beta = 20
             assert val**2 <= sym * (1 + SYMBOLIC_RTOL) and sym <= val**2 + math.log(N) / 20.0 + 1e-12
+        elif TERMS[name].needs_crb:  # T = S^2, S the power mean over the set: M^(-1/beta) max_set <= S <= max_set
+            per = direction_values(lay.positions, lay.axes, CRB.directions(), size=SIZE, term=name, spec=CRB)
+            m = len(per)
+            assert per.max() <= val * (1 + 1e-12)  # the true worst case is at least the sampled one
+            assert (m ** (-1 / CRB.beta) * per.max()) ** 2 * (1 - SYMBOLIC_RTOL) <= sym
+            assert sym <= per.max() ** 2 * (1 + SYMBOLIC_RTOL)
         else:
             assert sym == pytest.approx(val**2, rel=SYMBOLIC_RTOL)
 
@@ -112,6 +126,9 @@ def test_availability_follows_the_declared_models_and_needs():
     assert "rate_gdop" not in available(TermContext(model="6", size=SIZE, n=N))
     assert "worst_failure_gdop" not in available(TermContext(model="12", size=SIZE, n=12))
     assert "sensitivity" not in available(TermContext(model="6", size=SIZE, n=N))
+    assert "crb_worst" not in available(TermContext(model="6", size=SIZE, n=N))  # no crb: section
+    assert {"crb_worst", "crb_f_alpha_worst"} <= set(available(TermContext(model="6", size=SIZE, n=N, crb=CRB)))
+    assert "crb_worst" not in available(TermContext(model="9", size=SIZE, n=N, crb=CRB))
     lay = random_ball_layout(np.random.default_rng(0), 7, SIZE)
     vals = term_values(lay, TermContext(model="6", size=SIZE, n=7))
     assert set(vals) == {"p_gdop", "w_gdop", "gdop", "worst_failure_gdop"}
@@ -129,6 +146,8 @@ def test_problem_vocabulary_is_the_registry():
                 "model": TERMS[name].models[0], "objective": name}
         if TERMS[name].needs_sensitivity:
             base["sensitivity"] = {"model": "6"}
+        if TERMS[name].needs_crb:
+            base["crb"] = {"directions": 8}
         prob, _ = problem_from_mapping(base, file="<t>")
         assert prob.objective == ((name, 1.0),)
     with pytest.raises(InputError, match="rate_gdop is defined for model 12 only"):

@@ -25,9 +25,12 @@
     max_pieces: 8                # discrete pieces searched (cube face patterns, model-9 type patterns, orbits)
     sensitivity: {...}           # optional: installation-error settings (`layout-opt sensitivity` and the
                                  # `sensitivity` objective term); validated here too
+    crb: {omega: 1.0, sigma: 0.01, weights: {f: 1, alpha: 1, omega: 1}, directions: 64}
+                                 # optional: settings of the crb_worst / crb_f_alpha_worst terms (config/crb.py)
     # objective terms (layout_opt.terms.TERMS): p_gdop, w_gdop, gdop, sensitivity (first-order installation-
     # error RMS [m/s^2]), rate_gdop (model 12),
-    # worst_failure_gdop (worst effective GDOP after one sensor failure); constraints also accept
+    # worst_failure_gdop (worst effective GDOP after one sensor failure), crb_worst and crb_f_alpha_worst
+    # (worst case over the directions of omega of the Cramer-Rao bound; need crb:); constraints also accept
     # {isolable: {min_angle_deg: 30, min_detectability: 0.0}} (every single fault isolable)
 
 A weighted objective minimises sum_k weight_k * index_k^2 (see :mod:`layout_opt.symbolic`). Every
@@ -36,6 +39,7 @@ error is one :class:`~layout_opt.errors.InputError` line: file, key path, what w
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any, Literal
 
@@ -169,6 +173,7 @@ class ProblemFile(BaseModel):
     references: list[str] = Field(default_factory=list)
     solver: SolverSpec = Field(default_factory=SolverSpec)
     sensitivity: dict[str, Any] | None = None  # validated below (the section `layout-opt sensitivity` reads)
+    crb: dict[str, Any] | None = None  # validated below (config/crb.py: the worst-case Cramér-Rao terms)
     pareto: dict[str, Any] | None = None  # read and validated by `layout-opt pareto`
 
     @field_validator("name", mode="before")
@@ -244,6 +249,11 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
         from .sensitivity import sensitivity_from_mapping
 
         sens_json = sensitivity_from_mapping(spec.sensitivity, file=file).model_dump_json(exclude_none=True)
+    crb_json = None
+    if spec.crb is not None:  # the crb_worst / crb_f_alpha_worst settings (config/crb.py)
+        from .crb import crb_from_mapping
+
+        crb_json = json.dumps(crb_from_mapping(spec.crb, file=file).to_term_spec().to_dict(), sort_keys=True)
     iso = [c.isolable for c in spec.constraints if c.isolable is not None]
     if len(iso) > 1:
         raise InputError("at most one isolable constraint", file=file, key="constraints")
@@ -256,7 +266,7 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
             objective=objective,
             constraints=tuple((c.index, c.max) for c in spec.constraints if c.isolable is None),
             mount=spec.mount, certify_tol=spec.certify_tol, description=spec.description,
-            sensitivity=sens_json,
+            sensitivity=sens_json, crb=crb_json,
             isolable=(iso[0].min_angle_deg, iso[0].min_detectability) if iso else None,
             half_width=spec.half_width, height=spec.height, sites=sites, symmetry=spec.symmetry,
             min_separation=spec.min_separation,

@@ -24,17 +24,27 @@ so a direction costs one 3 x 3 inverse (A^-1 is shared):
 Smoothing for a solver: the log-sum-exp of the logarithms (a p-norm, scale-free, beta dimensionless)
 
     S = exp(c + log(sum_d exp(beta (log g_d - c))) / beta),   c = max_d log g_d,
-    max_d g_d <= S <= M^(1/beta) max_d g_d                     (M directions),
+    max_d g_d <= S <= M^(1/beta) max_d g_d                     (M directions, smoothing "lse"),
 
-whose derivative is the softmax-weighted sum of the dg_d (c cancels). The per-direction values are
-returned too, for an epigraph formulation (one constraint per direction). The same code evaluates on
+whose derivative is the softmax-weighted sum of the dg_d (c cancels); or its normalised form, the power
+mean (mean over d in place of the sum, smoothing "mean"),
+
+    S_mean = S M^(-1/beta),      M^(-1/beta) max_d g_d <= S_mean <= max_d g_d,
+
+which has the same minimisers (a constant factor) but bounds the set's maximum from below: it equals
+the maximum where g is flat over the set (an equalised worst case, as at a minimax optimum) and, at a
+global minimiser of S_mean, S_mean <= min over layouts of the true worst case, so the gap between the
+true worst case and S_mean there bounds the suboptimality (:mod:`layout_opt.crb.design`). The
+per-direction values are returned too, for an epigraph formulation (one constraint per direction). The same code evaluates on
 numpy arrays (batched over directions) and on CasADi symbols. The value reported for a layout is
 :func:`true_worst_case`: a dense hemisphere grid plus the body axes and diagonals, then a local
-Nelder-Mead refinement on the sphere from the best grid points.
+refinement on the sphere (a batched compass search, :func:`refine_on_sphere`) from the best grid points.
 """
 
 from __future__ import annotations
 
+import functools
+import json
 import math
 from dataclasses import dataclass
 
@@ -44,11 +54,12 @@ from ..model import Layout
 from .bound import DEFAULT_SIGMA, noise_vector
 from .fisher import _is_casadi, _rate_columns, ops_for, static_columns
 
-__all__ = ["TERMS", "CRBTermSpec", "WorstCase", "hemisphere_directions", "structured_directions",
-           "direction_traces", "direction_values", "smooth_max", "worst_case_expression", "worst_case_function",
+__all__ = ["TERMS", "SMOOTHINGS", "CRBTermSpec", "WorstCase", "crb_spec_from_json", "hemisphere_directions", "structured_directions",
+           "direction_traces", "direction_values", "smooth_max", "refine_on_sphere", "worst_case_expression", "worst_case_function",
            "true_worst_case"]
 
 TERMS = ("crb_worst", "crb_f_alpha_worst")
+SMOOTHINGS = ("lse", "mean")
 _GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))
 
 
@@ -68,6 +79,14 @@ class CRBTermSpec:
         Directions of the smoothed term (a Fibonacci hemisphere).
     beta : float
         Sharpness of the log-domain log-sum-exp (dimensionless, > 0).
+    extra_directions : tuple of (3,) tuples
+        Directions added to the hemisphere set (normalised here; e.g. the true worst directions an
+        exchange loop found, :mod:`layout_opt.crb.design`).
+    smoothing : {"lse", "mean"}
+        The log-sum-exp S (>= the set's maximum) or the power mean S M^(-1/beta) (<= it); module notes.
+    check_directions : int
+        Hemisphere grid of :func:`true_worst_case` when it reports the term's value (the registry's
+        ``value``), before the local refinement.
     """
 
     omega: float = 1.0
@@ -75,6 +94,9 @@ class CRBTermSpec:
     weights: tuple[float, float, float] = (1.0, 1.0, 1.0)
     n_directions: int = 64
     beta: float = 50.0
+    extra_directions: tuple = ()
+    smoothing: str = "lse"
+    check_directions: int = 4096
 
     def __post_init__(self) -> None:
         if not (math.isfinite(float(self.omega)) and float(self.omega) > 0):
@@ -89,11 +111,52 @@ class CRBTermSpec:
             raise ValueError(f"n_directions must be a positive integer, got {self.n_directions!r}")
         if not (math.isfinite(float(self.beta)) and float(self.beta) > 0):
             raise ValueError(f"beta must be positive, got {self.beta!r}")
+        extra = np.asarray(self.extra_directions, dtype=float).reshape(-1, 3) if len(self.extra_directions) else \
+            np.zeros((0, 3))
+        norms = np.linalg.norm(extra, axis=1)
+        if not np.all(np.isfinite(extra)) or np.any(norms <= 0):
+            raise ValueError(f"extra_directions must be non-zero 3-vectors, got {self.extra_directions!r}")
+        if self.smoothing not in SMOOTHINGS:
+            raise ValueError(f"smoothing must be one of {', '.join(SMOOTHINGS)}, got {self.smoothing!r}")
+        c = self.check_directions
+        if isinstance(c, bool) or int(c) != c or c < 1:
+            raise ValueError(f"check_directions must be a positive integer, got {c!r}")
+        object.__setattr__(self, "extra_directions", tuple(tuple(float(x) for x in v) for v in extra / norms[:, None]))
+        object.__setattr__(self, "check_directions", int(c))
         object.__setattr__(self, "omega", float(self.omega))
         object.__setattr__(self, "sigma", float(sig[0]) if np.ndim(self.sigma) == 0 else tuple(sig.tolist()))
         object.__setattr__(self, "weights", w)
         object.__setattr__(self, "n_directions", int(self.n_directions))
         object.__setattr__(self, "beta", float(self.beta))
+
+    def directions(self) -> np.ndarray:
+        """The smoothed term's direction set: the Fibonacci hemisphere, then the extra directions, (M, 3)."""
+        return np.concatenate([hemisphere_directions(self.n_directions), np.array(self.extra_directions).reshape(-1, 3)])
+
+    def to_dict(self) -> dict:
+        """JSON-able form (the problem file's ``crb:`` keys; :meth:`from_dict` inverts it)."""
+        wf, wa, ww = self.weights
+        return {"omega": self.omega, "sigma": list(self.sigma) if isinstance(self.sigma, tuple) else self.sigma,
+                "weights": {"f": wf, "alpha": wa, "omega": ww}, "directions": self.n_directions, "beta": self.beta,
+                "extra_directions": [list(d) for d in self.extra_directions], "smoothing": self.smoothing,
+                "check_directions": self.check_directions}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> CRBTermSpec:
+        """The spec of a validated ``crb:`` section (keys of :meth:`to_dict`; missing keys take the defaults)."""
+        w = d.get("weights", {})
+        sigma = d.get("sigma", DEFAULT_SIGMA)
+        return cls(omega=d.get("omega", 1.0), sigma=tuple(sigma) if isinstance(sigma, list) else sigma,
+                   weights=(w.get("f", 1.0), w.get("alpha", 1.0), w.get("omega", 1.0)),
+                   n_directions=d.get("directions", 64), beta=d.get("beta", 50.0),
+                   extra_directions=tuple(tuple(v) for v in d.get("extra_directions", ())),
+                   smoothing=d.get("smoothing", "lse"), check_directions=d.get("check_directions", 4096))
+
+
+@functools.lru_cache(maxsize=64)
+def crb_spec_from_json(text: str) -> CRBTermSpec:
+    """The :class:`CRBTermSpec` of a ``crb:`` section stored as JSON (hashable; DesignProblem.crb)."""
+    return CRBTermSpec.from_dict(json.loads(text))
 
 
 @dataclass(frozen=True)
@@ -224,24 +287,32 @@ def direction_values(positions, axes, directions, *, size: float, term: str, spe
     return wf * tf + wa * ta + ww * tw
 
 
-def smooth_max(values, beta: float):
-    """exp(c + log(sum exp(beta (log v - c))) / beta), c = max log v: max <= S <= M^(1/beta) max."""
+def smooth_max(values, beta: float, *, mean: bool = False):
+    """exp(c + log(sum exp(beta (log v - c))) / beta), c = max log v: max <= S <= M^(1/beta) max.
+
+    ``mean=True``: the power mean exp(c + log(mean exp(beta (log v - c))) / beta) = S M^(-1/beta), with
+    M^(-1/beta) max <= S_mean <= max (M = number of values).
+    """
     ops = ops_for(values)
     lv = ops.log(values)
     c = ops.max(lv)
-    return ops.exp(c + ops.log(ops.sum(ops.exp(beta * (lv - c)))) / beta)
+    total = ops.sum(ops.exp(beta * (lv - c)))
+    if mean:
+        total = total / int(values.shape[-1] if not ops.symbolic else values.shape[0])
+    return ops.exp(c + ops.log(total) / beta)
 
 
 def worst_case_expression(positions, axes, *, size: float, term: str, spec: CRBTermSpec, directions=None):
     """(smoothed worst case, max over the direction set, per-direction values) of ``term``.
 
     ``positions`` [m] and ``axes`` may be CasADi SX/MX (N x 3) or numpy (N, 3); ``directions`` defaults to
-    ``hemisphere_directions(spec.n_directions)``.
+    ``spec.directions()`` (the hemisphere of ``spec.n_directions`` plus ``spec.extra_directions``); the
+    smoothing is ``spec.smoothing``.
     """
-    dirs = hemisphere_directions(spec.n_directions) if directions is None else np.asarray(directions, dtype=float)
+    dirs = spec.directions() if directions is None else np.asarray(directions, dtype=float)
     vals = direction_values(positions, axes, dirs, size=size, term=term, spec=spec)
     ops = ops_for(vals)
-    return smooth_max(vals, spec.beta), ops.max(vals), vals
+    return smooth_max(vals, spec.beta, mean=spec.smoothing == "mean"), ops.max(vals), vals
 
 
 def worst_case_function(n: int, *, size: float, term: str, spec: CRBTermSpec, directions=None,
@@ -260,24 +331,86 @@ def worst_case_function(n: int, *, size: float, term: str, spec: CRBTermSpec, di
         smooth, mx, vals = worst_case_expression(pos, ax, size=size, term=term, spec=spec, directions=directions)
         return ca.Function(term, [pos, ax], [smooth, mx, vals], ["positions", "axes"],
                            ["smooth", "max", "per_direction"])
-    dirs = hemisphere_directions(spec.n_directions) if directions is None else np.asarray(directions, dtype=float)
+    dirs = spec.directions() if directions is None else np.asarray(directions, dtype=float)
     ps, us, d = ca.SX.sym("positions", int(n), 3), ca.SX.sym("axes", int(n), 3), ca.SX.sym("direction", 3)
     one = ca.Function(term + "_direction", [ps, us, d],
                       [direction_values(ps, us, d, size=size, term=term, spec=spec)])
     pos, ax = ca.MX.sym("positions", int(n), 3), ca.MX.sym("axes", int(n), 3)
     vals = one.map(len(dirs))(pos, ax, ca.DM(dirs.T)).T  # M x 1
-    return ca.Function(term, [pos, ax], [smooth_max(vals, spec.beta), ca.mmax(vals), vals], ["positions", "axes"],
+    return ca.Function(term, [pos, ax], [smooth_max(vals, spec.beta, mean=spec.smoothing == "mean"), ca.mmax(vals), vals],
+                       ["positions", "axes"],
                        ["smooth", "max", "per_direction"])
 
 
-class _Unbounded(Exception):
-    def __init__(self, direction: np.ndarray):
-        super().__init__("unbounded")
-        self.direction = direction
-
-
 def _unit(v: np.ndarray) -> np.ndarray:
-    return v / np.linalg.norm(v)
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+_COMPASS = np.array([[math.cos(k * math.pi / 4), math.sin(k * math.pi / 4)] for k in range(8)])  # (8, 2)
+
+
+def _spread_starts(grid: np.ndarray, order: np.ndarray, k: int, step: float) -> np.ndarray:
+    """Up to k grid directions in ``order`` (best first), pairwise more than 2 grid steps apart (up to sign)."""
+    starts: list[np.ndarray] = []
+    for idx in order:
+        d = grid[idx]
+        if all(abs(float(d @ s)) < math.cos(2 * step) for s in starts):
+            starts.append(d)
+        if len(starts) >= k:
+            break
+    return np.array(starts).reshape(-1, 3)
+
+
+def refine_on_sphere(fun, starts: np.ndarray, step: float, *, min_step: float = 1e-9, max_iter: int = 400):
+    """Local maxima of ``fun`` on the unit sphere by a batched compass search from each start.
+
+    Each iteration evaluates, for every start still active, 8 points at angle h around its current direction
+    (one batch of ``fun``); a start moves to its best neighbour if that is higher and halves h otherwise,
+    until h < ``min_step`` [rad]. A compass search converges to a stationary point of a smooth function; at
+    a maximum the value error is O(h^2).
+
+    Parameters
+    ----------
+    fun : callable
+        (M, 3) unit directions -> (M,) values (+inf allowed: returned at once).
+    starts : ndarray (K, 3)
+    step : float
+        Initial h [rad] (the grid spacing).
+
+    Returns
+    -------
+    (directions (K, 3), values (K,), evaluations, hit) with ``hit`` the first direction where ``fun`` was
+    +inf (None if none).
+    """
+    d = _unit(np.array(starts, dtype=float).reshape(-1, 3))
+    val = np.asarray(fun(d), dtype=float).copy()
+    evals = len(d)
+    if np.any(np.isinf(val)):
+        return d, val, evals, d[int(np.argmax(val))].copy()
+    h = np.full(len(d), float(step))
+    for _ in range(max_iter):
+        active = np.flatnonzero(h >= min_step)
+        if active.size == 0:
+            break
+        da = d[active]
+        e1 = _unit(np.cross(da, np.eye(3)[np.argmin(np.abs(da), axis=1)]))
+        e2 = np.cross(da, e1)
+        ha = h[active][:, None, None]
+        tang = _COMPASS[None, :, 0:1] * e1[:, None, :] + _COMPASS[None, :, 1:2] * e2[:, None, :]  # (A, 8, 3)
+        cand = np.cos(ha) * da[:, None, :] + np.sin(ha) * tang
+        cv = np.asarray(fun(cand.reshape(-1, 3)), dtype=float).reshape(len(active), 8)
+        evals += cv.size
+        if np.any(np.isinf(cv)):
+            i, j = np.unravel_index(int(np.argmax(cv)), cv.shape)
+            return d, val, evals, _unit(cand[i, j])
+        j = np.argmax(cv, axis=1)
+        best = cv[np.arange(len(active)), j]
+        up = best > val[active]
+        mv = active[up]
+        d[mv] = _unit(cand[np.flatnonzero(up), j[up]])
+        val[mv] = best[up]
+        h[active[~up]] *= 0.5
+    return d, val, evals, None
 
 
 def true_worst_case(layout: Layout, *, term: str = "crb_worst", spec: CRBTermSpec | None = None,
@@ -293,10 +426,8 @@ def true_worst_case(layout: Layout, *, term: str = "crb_worst", spec: CRBTermSpe
     n_grid : int
         Fibonacci hemisphere directions (plus the 13 structured ones).
     n_refine : int
-        Best grid points refined by Nelder-Mead in a tangent chart of the sphere.
+        Best grid points (pairwise more than two grid steps apart) refined by :func:`refine_on_sphere`.
     """
-    from scipy.optimize import minimize
-
     spec = spec or CRBTermSpec()
     pos, ax = layout.positions, layout.axes
 
@@ -312,35 +443,14 @@ def true_worst_case(layout: Layout, *, term: str = "crb_worst", spec: CRBTermSpe
     grid_val, grid_dir = best_val, best_dir.copy()
     if math.isfinite(best_val):
         step = math.sqrt(4 * math.pi / (2 * n_grid))  # grid spacing [rad]
-        starts: list[np.ndarray] = []
-        for idx in order:
-            d = grid[idx]
-            if all(abs(float(d @ s)) < math.cos(2 * step) for s in starts):
-                starts.append(d)
-            if len(starts) >= n_refine:
-                break
-        for d0 in starts:
-            e1 = _unit(np.cross(d0, np.eye(3)[int(np.argmin(np.abs(d0)))]))
-            e2 = np.cross(d0, e1)
-
-            def neg(x, d0=d0, e1=e1, e2=e2):
-                d = _unit(d0 + x[0] * e1 + x[1] * e2)
-                v = float(values(d[None, :])[0])
-                if not math.isfinite(v):
-                    raise _Unbounded(d)
-                return -v
-
-            try:
-                res = minimize(neg, np.zeros(2), method="Nelder-Mead",
-                               options={"xatol": 1e-7, "fatol": 1e-12 * max(1.0, abs(best_val)),
-                                        "initial_simplex": np.array([[0, 0], [step, 0], [0, step]]),
-                                        "maxiter": 400})
-            except _Unbounded as hit:  # a direction where the bound is infinite: the worst case is inf
-                best_val, best_dir = math.inf, hit.direction
-                break
-            evals += int(res.nfev)
-            if -res.fun > best_val:
-                best_val, best_dir = float(-res.fun), _unit(d0 + res.x[0] * e1 + res.x[1] * e2)
+        starts = _spread_starts(grid, order, n_refine, step)
+        dirs, vals, n_ev, hit = refine_on_sphere(values, starts, step)
+        evals += n_ev
+        if hit is not None:  # a direction where the bound is infinite: the worst case is inf
+            best_val, best_dir = math.inf, hit
+        elif float(np.max(vals)) > best_val:
+            k = int(np.argmax(vals))
+            best_val, best_dir = float(vals[k]), dirs[k].copy()
     if best_dir[np.argmax(np.abs(best_dir))] < 0:
         best_dir = -best_dir
     best_dir.setflags(write=False)
