@@ -125,14 +125,16 @@ def test_problem_file_with_a_crb_section(tmp_path):
                               "(give one number or one per axis)"),
     ({"sigma": [0.01, -0.02]}, "p.yaml: crb.sigma: entry 1: expected a positive finite number (noise level "
                                "[m/s^2]), got -0.02"),
-    ({"extra_directions": [[0, 0, 0]]}, "p.yaml: crb.extra_directions[0]: expected a non-zero direction, got [0, 0, 0]"),
+    ({"extra_directions": [[0, 0, 0]]},
+     "p.yaml: crb.extra_directions[0]: expected a non-zero direction, got [0, 0, 0]"),
     ({"directions": 0}, "p.yaml: crb.directions: input should be greater than or equal to 1, got 0"),
     ({"smoothing": "max"}, "p.yaml: crb.smoothing: expected one of 'mean' or 'lse', got 'max'"),
     ({"omega0": 1}, "p.yaml: crb.omega0: unknown key (allowed: omega, sigma, weights, directions, beta, smoothing, "
                     "extra_directions, check_directions)"),
 ])
 def test_crb_section_errors_are_one_line_with_the_key_path(crb, message):
-    base = {"name": "t", "n": 12, "size": 0.035, "units": "single", "axes": "free", "objective": "crb_worst", "crb": crb}
+    base = {"name": "t", "n": 12, "size": 0.035, "units": "single", "axes": "free", "objective": "crb_worst",
+            "crb": crb}
     with pytest.raises(InputError) as exc:
         problem_from_mapping(base, file="p.yaml")
     assert str(exc.value) == message
@@ -158,16 +160,25 @@ def test_check_terms_at_a_blind_layout():
 
 
 # -- blindness --------------------------------------------------------------------------------------------
-def test_nine_axes_are_always_blind_and_the_paper_is_blind_on_its_body_axes():
-    """N = 9: Phi(d) is square and det Phi(-d) = -det Phi(d) (three columns linear in d), so it vanishes somewhere."""
-    rng = np.random.default_rng(7)
+@pytest.mark.parametrize("n", [9, 10])
+def test_at_most_ten_axes_are_always_blind_and_the_paper_is_blind_on_its_coordinate_planes(n):
+    """N = 9: Phi(d) is square and det Phi(-d) = -det Phi(d), so it vanishes somewhere. N = 10: the omega columns
+    projected off span J give a symmetric bilinear map R^3 x R^3 -> R^4, which always has a zero (else RP^2
+    would embed in R^3; results/crb/README.md)."""
+    rng = np.random.default_rng(7 + n)
     from layout_opt.model import Layout
 
-    x, u = rng.standard_normal((9, 3)), rng.standard_normal((9, 3))
-    lay = Layout(name="r9", size=0.035, positions=0.035 * x / np.linalg.norm(x, axis=1)[:, None], axes=u)
-    b = blind_check(lay, n_grid=512)
-    assert b.blind and b.min_ratio < 1e-8
-    assert crb(lay, 1.3 * b.direction).rank == 8  # the independent pseudo-inverse analysis agrees
+    for _ in range(2):
+        x, u = rng.standard_normal((n, 3)), rng.standard_normal((n, 3))
+        lay = Layout(name=f"r{n}", size=0.035, positions=0.035 * x / np.linalg.norm(x, axis=1)[:, None], axes=u)
+        b = blind_check(lay, n_grid=512)
+        assert b.blind and b.exact and b.min_ratio < 1e-11
+        assert crb(lay, 1.3 * b.direction).rank == 8  # the independent pseudo-inverse analysis agrees
+    # eleven axes: generically not blind (and the check can say so)
+    x, u = rng.standard_normal((11, 3)), rng.standard_normal((11, 3))
+    b = blind_check(Layout(name="r11", size=0.035, positions=0.035 * x / np.linalg.norm(x, axis=1)[:, None], axes=u),
+                    n_grid=512)
+    assert not b.blind and not b.exact and b.min_ratio > 1e-6
     paper_layout = load_layout(LAYOUTS / "paper-spherical-12.yaml")
     paper = blind_check(paper_layout, n_grid=256)
     assert paper.blind and paper.min_ratio < 1e-12
@@ -188,6 +199,37 @@ def test_triads_and_a_gdop_optimal_twelve_are_not_blind():
     # and the check can fail: the ratio vanishes where crb() reports rank 8
     lay = load_layout(CARD / "design-card-sphere-free-n10.yaml")
     b = blind_check(lay, n_grid=512)
-    assert b.blind
+    assert b.blind and b.exact
     assert crb(lay, b.direction).rank == 8
-    assert singular_ratio(lay.positions, lay.axes, b.direction[None, :], size=lay.size)[0] < 1e-8
+    assert singular_ratio(lay.positions, lay.axes, b.direction[None, :], size=lay.size)[0] < 1e-11
+    # nearly blind is told apart from exactly blind: a positive minimum ~4e-8 near a body diagonal
+    near = blind_check(load_layout(CARD / "design-card-cube-n11.yaml"), n_grid=512)
+    assert near.blind and not near.exact and 1e-9 < near.min_ratio < 1e-6
+
+
+# -- the closed-form lower bound of crb_worst ------------------------------------------------------------
+@pytest.mark.parametrize("omega0", [0.7, 5.0])
+def test_crb_worst_lower_bound_holds_and_its_minimiser_is_the_grid_minimum(omega0):
+    from layout_opt.crb.worst import crb_worst_lower_bound
+    from layout_opt.model import Layout
+
+    rng = np.random.default_rng(int(omega0 * 10))
+    weights = (1.0, 0.5, 2.0)
+    for n in (11, 14):
+        sigma = tuple(0.01 * rng.uniform(0.5, 2.0, n))
+        spec = CRBTermSpec(omega=omega0, sigma=sigma, weights=weights)
+        bound, x = crb_worst_lower_bound(n, size=0.035, spec=spec, rho=1.0)
+        for _ in range(2):
+            p = rng.standard_normal((n, 3))
+            p *= (0.035 * rng.uniform(0.6, 1.0, n) / np.linalg.norm(p, axis=1))[:, None]  # |r| <= a
+            lay = Layout(name="r", size=0.035, positions=p, axes=rng.standard_normal((n, 3)))
+            assert true_worst_case(lay, spec=spec, n_grid=256).value >= bound
+    # x* minimises the bound's function of x = mean (u.r)^2 / a^2 (a grid over [0, 1) agrees)
+    spec = CRBTermSpec(omega=omega0, weights=weights)
+    bound, x = crb_worst_lower_bound(12, size=0.035, spec=spec)
+    xs = np.linspace(0.0, 0.999, 20001)
+    s2, a2 = 1e-4, 0.035**2
+    f = 9 * s2 / 12 + 0.5 * s2 / a2 * 9 / (12 * (1 - xs)) + 2.0 * s2 / (a2 * omega0**2) * 27 / (12 * (2 + 6 * xs))
+    assert bound == pytest.approx(f.min(), rel=1e-7)
+    assert x == pytest.approx(xs[np.argmin(f)], abs=1e-3)
+    assert (x > 0) == (omega0 < 3 / math.sqrt(2) * math.sqrt(2.0 / 0.5))  # tilt rewarded below the threshold

@@ -10,10 +10,12 @@ omega (or of f, alpha) is infinite there.
 :func:`blind_check` minimises the dimensionless ratio rho(d) = s_9(d) / s_1(d) over the hemisphere: a
 Fibonacci grid plus the 13 cube-symmetry axes (where structural blindness sits, e.g. the body axes of
 model-9 layouts, fact 7), then a compass search from the lowest grid points
-(:func:`~layout_opt.crb.worst.refine_on_sphere`). rho is Lipschitz in d and vanishes linearly at an isolated
-blind direction, so the refined minimum reaches ~1e-9 there; a layout is reported blind when the minimum is
-below ``rtol`` (1e-6), and every grid-separated minimum below it is listed. A layout that does not resolve
-(f, alpha) even with omega known (rank J < 6) is blind in every direction.
+(:func:`~layout_opt.crb.worst.refine_on_sphere`, down to steps of 1e-13 rad). rho is Lipschitz in d and vanishes
+linearly at an isolated blind direction, so the refined minimum reaches ~1e-13 there: the layout is then
+*exactly* blind (rank-deficient, min rho < 1e-11). A positive minimum below ``rtol`` (1e-6) is *practically*
+blind: some combination of the parameters then has a bound >= 1e12 times its isotropic size. Every
+grid-separated minimum below ``rtol`` is listed. A layout that does not resolve (f, alpha) even with omega
+known (rank J < 6) is blind in every direction.
 """
 
 from __future__ import annotations
@@ -28,9 +30,10 @@ from .bound import DEFAULT_SIGMA, noise_vector
 from .fisher import rate_columns, static_columns
 from .worst import _spread_starts, hemisphere_directions, refine_on_sphere, structured_directions
 
-__all__ = ["BlindCheck", "singular_ratio", "blind_check"]
+__all__ = ["BLIND_RTOL", "EXACT_RTOL", "BlindCheck", "singular_ratio", "blind_check"]
 
-BLIND_RTOL = 1e-6
+BLIND_RTOL = 1e-6  # practically blind: the bound of some combination is >= 1e12 times its isotropic size
+EXACT_RTOL = 1e-11  # rank-deficient: zero to round-off (the refinement resolves an isolated zero to ~1e-13 rad)
 
 
 @dataclass(frozen=True)
@@ -40,7 +43,9 @@ class BlindCheck:
     Attributes
     ----------
     blind : bool
-        Some direction d has rank Phi_s(d) < 9 (min rho below ``rtol``).
+        Practically blind: min rho below ``rtol`` (1e-6), or (f, alpha) not resolved at all.
+    exact : bool
+        Rank-deficient: min rho below :data:`EXACT_RTOL` (zero to round-off), or (f, alpha) not resolved.
     min_ratio : float
         min over the searched directions of rho(d) = s_9 / s_1 (dimensionless).
     direction : ndarray (3,)
@@ -54,6 +59,7 @@ class BlindCheck:
     """
 
     blind: bool
+    exact: bool
     min_ratio: float
     direction: np.ndarray
     blind_directions: tuple[tuple[float, float, float], ...]
@@ -63,7 +69,8 @@ class BlindCheck:
     rtol: float
 
     def to_dict(self) -> dict:
-        return {"blind": self.blind, "min_singular_ratio": self.min_ratio, "direction": self.direction.tolist(),
+        return {"blind": self.blind, "exact": self.exact, "min_singular_ratio": self.min_ratio,
+                "direction": self.direction.tolist(),
                 "blind_directions": [list(d) for d in self.blind_directions], "static_rank": self.static_rank,
                 "n_directions": self.n_directions, "evaluations": self.evaluations, "rtol": self.rtol}
 
@@ -121,7 +128,7 @@ def blind_check(layout: Layout, *, sigma=DEFAULT_SIGMA, n_grid: int = 4096, n_re
     order = np.argsort(-gv)  # smallest ratio first
     step = math.sqrt(4 * math.pi / (2 * n_grid))
     starts = _spread_starts(grid, order, n_refine, step)
-    dirs, vals, n_ev, _ = refine_on_sphere(neg_ratio, starts, step)
+    dirs, vals, n_ev, _ = refine_on_sphere(neg_ratio, starts, step, min_step=1e-13)
     evals += n_ev
     ratios = -vals
     k = int(np.argmin(ratios))
@@ -131,6 +138,8 @@ def blind_check(layout: Layout, *, sigma=DEFAULT_SIGMA, n_grid: int = 4096, n_re
             found.append(_canonical(dirs[i]))
     best = _canonical(dirs[k])
     best.setflags(write=False)
-    return BlindCheck(blind=bool(ratios[k] < rtol or static_rank < 6), min_ratio=float(ratios[k]), direction=best,
+    return BlindCheck(blind=bool(ratios[k] < rtol or static_rank < 6), exact=bool(ratios[k] < EXACT_RTOL or
+                                                                                 static_rank < 6),
+                      min_ratio=float(ratios[k]), direction=best,
                       blind_directions=tuple(tuple(float(x) for x in f) for f in found), static_rank=static_rank,
                       n_directions=len(grid), evaluations=evals, rtol=float(rtol))

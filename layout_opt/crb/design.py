@@ -193,7 +193,8 @@ def _piece(problem, label: str):
 
 
 def refine_worst_case(problem, result, *, solver: str = "ipopt", options: dict | None = None, tol: float = 1e-3,
-                      max_rounds: int = 12, beta_max: float = 1e4, seed: int = 0) -> ExchangeResult:
+                      max_rounds: int = 16, beta_max: float = 1e5, seed: int = 0,
+                      start: Layout | None = None) -> ExchangeResult:
     """The exchange loop (module docstring) from the best start of ``result`` (an OptimizeResult of ``problem``).
 
     Parameters
@@ -211,6 +212,9 @@ def refine_worst_case(problem, result, *, solver: str = "ipopt", options: dict |
         Cap of the sharpness.
     seed : int
         Passed to the adapter (stochastic solvers).
+    start : Layout, optional
+        Start from this layout instead (a warm start, e.g. the solution of a related problem): one local solve of
+        ``problem`` from it, then the loop. It must fit the problem's first piece (``param.from_layout``).
     """
     from ..optimize import check_options, get_solver
     from ..optimize.multistart import piece_point
@@ -225,11 +229,19 @@ def refine_worst_case(problem, result, *, solver: str = "ipopt", options: dict |
     t0 = time.perf_counter()
     opts = check_options(solver, options, n_constraints=problem.n_constraint_rows)
     info = get_solver(solver)
-    label = result.best.piece
     cur = problem
-    piece = _piece(cur, label)
-    theta = np.asarray(result.best.theta, dtype=float)
-    status, message, iters = result.best.status, "multi-start: " + result.best.message, result.best.iterations
+    if start is None:
+        label = result.best.piece
+        piece = _piece(cur, label)
+        theta = np.asarray(result.best.theta, dtype=float)
+        status, message, iters = result.best.status, "multi-start: " + result.best.message, result.best.iterations
+    else:
+        piece = cur.subproblems()[0]
+        label = piece.label
+        lb, ub = piece.param.bounds()
+        res = info.solve(cur.compile(piece), piece.param.from_layout(start), lb, ub, options=opts, seed=seed)
+        theta = piece.param.normalise(np.clip(np.asarray(res.x, dtype=float), lb, ub))
+        status, message, iters = res.status, f"from layout {start.name}: " + res.message, res.iterations
     rounds: list[ExchangeRound] = []
     kept: list[tuple[float, int, np.ndarray, object, object]] = []  # (objective, round, theta, problem, piece)
     stop = ""
@@ -282,10 +294,11 @@ def refine_worst_case(problem, result, *, solver: str = "ipopt", options: dict |
     else:
         objective, k_best, theta, cur, piece = min(kept, key=lambda t: (t[0], t[1]))
         stop += f"; returning round {k_best} (smallest objective)"
+    origin = (f"best of {result.n_starts} starts ({result.solver}, seed {result.seed})" if start is None
+              else f"local solve ({solver}) from layout {start.name}")
     layout = piece.param.layout(theta, name=problem.name, meta={
-        "description": f"crb exchange loop: best of {result.n_starts} starts ({result.solver}, seed {result.seed}), "
-                       f"round {k_best}", "source": f"layout_opt.crb.design, problem {problem.name}",
-        "status": "optimised"})
+        "description": f"crb exchange loop: {origin}, round {k_best}",
+        "source": f"layout_opt.crb.design, problem {problem.name}", "status": "optimised"})
     pt = piece_point(cur, piece, theta)
     return ExchangeResult(problem=cur, initial=result, layout=layout, theta=tuple(float(v) for v in theta),
                           piece=label, objective=float(objective), values=dict(pt["indices"]),
@@ -294,7 +307,7 @@ def refine_worst_case(problem, result, *, solver: str = "ipopt", options: dict |
 
 
 def design_worst_case(problem, *, solver: str = "ipopt", options: dict | None = None, starts: int = 8, seed: int = 0,
-                      workers: int = 1, tol: float = 1e-3, max_rounds: int = 12, beta_max: float = 1e4,
+                      workers: int = 1, tol: float = 1e-3, max_rounds: int = 16, beta_max: float = 1e5,
                       progress=None) -> ExchangeResult:
     """Multi-start :func:`layout_opt.optimize.optimize` of ``problem``, then :func:`refine_worst_case`."""
     from ..optimize import optimize

@@ -35,7 +35,8 @@ which has the same minimisers (a constant factor) but bounds the set's maximum f
 the maximum where g is flat over the set (an equalised worst case, as at a minimax optimum) and, at a
 global minimiser of S_mean, S_mean <= min over layouts of the true worst case, so the gap between the
 true worst case and S_mean there bounds the suboptimality (:mod:`layout_opt.crb.design`). The
-per-direction values are returned too, for an epigraph formulation (one constraint per direction). The same code evaluates on
+per-direction values are returned too, for an epigraph formulation (one constraint per direction). The same code
+evaluates on
 numpy arrays (batched over directions) and on CasADi symbols. The value reported for a layout is
 :func:`true_worst_case`: a dense hemisphere grid plus the body axes and diagonals, then a local
 refinement on the sphere (a batched compass search, :func:`refine_on_sphere`) from the best grid points.
@@ -54,8 +55,9 @@ from ..model import Layout
 from .bound import DEFAULT_SIGMA, noise_vector
 from .fisher import _is_casadi, _rate_columns, ops_for, static_columns
 
-__all__ = ["TERMS", "SMOOTHINGS", "CRBTermSpec", "WorstCase", "crb_spec_from_json", "hemisphere_directions", "structured_directions",
-           "direction_traces", "direction_values", "smooth_max", "refine_on_sphere", "worst_case_expression", "worst_case_function",
+__all__ = ["TERMS", "SMOOTHINGS", "CRBTermSpec", "WorstCase", "crb_spec_from_json", "hemisphere_directions",
+           "structured_directions", "direction_traces", "direction_values", "smooth_max", "refine_on_sphere",
+           "worst_case_expression", "worst_case_function", "crb_worst_lower_bound",
            "true_worst_case"]
 
 TERMS = ("crb_worst", "crb_f_alpha_worst")
@@ -131,7 +133,8 @@ class CRBTermSpec:
 
     def directions(self) -> np.ndarray:
         """The smoothed term's direction set: the Fibonacci hemisphere, then the extra directions, (M, 3)."""
-        return np.concatenate([hemisphere_directions(self.n_directions), np.array(self.extra_directions).reshape(-1, 3)])
+        extra = np.array(self.extra_directions, dtype=float).reshape(-1, 3)
+        return np.concatenate([hemisphere_directions(self.n_directions), extra])
 
     def to_dict(self) -> dict:
         """JSON-able form (the problem file's ``crb:`` keys; :meth:`from_dict` inverts it)."""
@@ -151,6 +154,41 @@ class CRBTermSpec:
                    n_directions=d.get("directions", 64), beta=d.get("beta", 50.0),
                    extra_directions=tuple(tuple(v) for v in d.get("extra_directions", ())),
                    smoothing=d.get("smoothing", "lse"), check_directions=d.get("check_directions", 4096))
+
+
+def crb_worst_lower_bound(n: int, *, size: float, spec: CRBTermSpec, rho: float = 1.0) -> tuple[float, float]:
+    """A closed-form lower bound of ``crb_worst`` for N sensing axes with every |r_i| <= rho a: (bound, x*).
+
+    For every direction d the three traces are bounded separately (block inverses dominate the inverses of
+    the diagonal blocks): tr CRB_f >= s^2 tr A^-1 >= 9 s^2 / N, tr CRB_alpha >= (s^2 / a^2) 9 / tr D,
+    tr CRB_omega(d) >= (s^2 / (a^2 omega0^2)) 9 / tr C(d), with s = sigma_ref, A = sum u u^T (tr A = N),
+    D = sum (r x u)(r x u)^T / a^2 and C(d) = sum (S d)(S d)^T / a^2 (noise weights of mean 1 inside).
+    The max over d is at least the mean over d, and by Jensen mean 9 / tr C(d) >= 9 / mean tr C(d), with
+    mean_d |S d|^2 = |S|_F^2 / 3 = (2 |r|^2 + 6 (u.r)^2) / 3. With x = mean_i (u_i.r_i)^2 / a^2 in [0, rho^2]:
+    tr D <= N (rho^2 - x), mean tr C <= N (2 rho^2 + 6 x) / 3, so
+
+        crb_worst >= w_f 9 s^2 / N + w_alpha (s^2 / a^2) 9 / (N (rho^2 - x))
+                     + w_omega (s^2 / (a^2 omega0^2)) 27 / (N (2 rho^2 + 6 x)),
+
+    minimised over x: the stationary point solves (2 rho^2 + 6 x) / (rho^2 - x) = k = sqrt(18 w_omega /
+    (w_alpha omega0^2)), x* = rho^2 (k - 2) / (k + 6) where k > 2 and x* = 0 (tangent axes) otherwise. The
+    bound is not attained in general (the traces' own bounds need isotropic, decoupled information at once);
+    x* only says which trade the bound rewards: radial axis components buy omega information at the price of
+    alpha information below omega0 = (3 / sqrt 2) sqrt(w_omega / w_alpha).
+    """
+    s2 = float(np.mean(np.atleast_1d(np.asarray(spec.sigma, dtype=float)) ** -2) ** -1)
+    wf, wa, ww = spec.weights
+    a2, w2, r2 = float(size) ** 2, spec.omega**2, float(rho) ** 2
+
+    def value(x: float) -> float:
+        out = wf * 9 * s2 / n + ww * s2 / (a2 * w2) * 27 / (n * (2 * r2 + 6 * x))
+        return out + (wa * s2 / a2 * 9 / (n * (r2 - x)) if wa > 0 else 0.0)
+
+    if wa == 0:  # no price for tilting: radial axes (x = rho^2) maximise the omega information
+        return value(r2), r2
+    k = math.sqrt(18 * ww / (wa * w2))
+    x = r2 * (k - 2) / (k + 6) if k > 2 else 0.0
+    return value(x), x
 
 
 @functools.lru_cache(maxsize=64)
@@ -337,8 +375,8 @@ def worst_case_function(n: int, *, size: float, term: str, spec: CRBTermSpec, di
                       [direction_values(ps, us, d, size=size, term=term, spec=spec)])
     pos, ax = ca.MX.sym("positions", int(n), 3), ca.MX.sym("axes", int(n), 3)
     vals = one.map(len(dirs))(pos, ax, ca.DM(dirs.T)).T  # M x 1
-    return ca.Function(term, [pos, ax], [smooth_max(vals, spec.beta, mean=spec.smoothing == "mean"), ca.mmax(vals), vals],
-                       ["positions", "axes"],
+    smooth = smooth_max(vals, spec.beta, mean=spec.smoothing == "mean")
+    return ca.Function(term, [pos, ax], [smooth, ca.mmax(vals), vals], ["positions", "axes"],
                        ["smooth", "max", "per_direction"])
 
 
