@@ -66,9 +66,11 @@ def extra_term_traces(x, u, model: str, size: float, names, extras: dict) -> dic
     """SX expressions of the requested extra terms (see EXTRA_TERMS) at X = r/a, U, by their registry
     entries (:mod:`layout_opt.terms`).
 
-    ``extras`` holds what they need: ``sensitivity_setup`` (a SensitivitySetup) for ``sensitivity``.
+    ``extras`` holds what they need: ``sensitivity_setup`` (a SensitivitySetup) for ``sensitivity``, ``crb``
+    (a CRBTermSpec) for the worst-case Cramér-Rao terms.
     """
-    ctx = TermContext(model=model, size=float(size), n=int(x.shape[0]), sensitivity=extras.get("sensitivity_setup"))
+    ctx = TermContext(model=model, size=float(size), n=int(x.shape[0]), sensitivity=extras.get("sensitivity_setup"),
+                      crb=extras.get("crb"))
     return {k: TERMS[k].symbolic(x, u, ctx) for k in names if k in EXTRA_TERMS}
 
 
@@ -298,6 +300,10 @@ def _builtin_terms(x, u, model: str, size: float, names, extra: dict) -> dict[st
         need = {}
         if "sensitivity" in names:
             need["sensitivity_setup"] = sensitivity_setup_from_json(extra["sensitivity"])
+        if "crb" in extra:  # the crb: section (layout_opt.crb.worst.CRBTermSpec)
+            from .crb.worst import crb_spec_from_json
+
+            need["crb"] = crb_spec_from_json(extra["crb"])
         tr.update(extra_term_traces(x, u, model, size, names, need))
     return tr
 
@@ -319,8 +325,8 @@ def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
     constraints : ((term, max), ...)
         Epsilon constraints term <= max, as T - max^2 <= 0.
     extras : tuple
-        Hashable data: ``(("sensitivity", json_of_section), ("isolable", (deg, detect)),
-        ("mount", MountConstraints))``.
+        Hashable data: ``(("sensitivity", json_of_section), ("crb", json_of_section),
+        ("isolable", (deg, detect)), ("mount", MountConstraints))``.
     weights : tuple of str
         Terms whose weights are the parameters p[0 : len(weights)] (added to ``objective``).
     bounds : tuple of str

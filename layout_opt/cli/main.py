@@ -42,6 +42,7 @@ COMMANDS: dict[str, str] = {
     "bench": "layout_opt.cli.bench",
     "crb": "layout_opt.cli.crb",
     "export": "layout_opt.cli.export",
+    "crb-study": "layout_opt.cli.crb_study",
 }
 
 

@@ -9,7 +9,9 @@ never imports a study.
 * :mod:`.paper_figures`: the data of the seed paper's Fig. 2-6 and the first-order validity plot
   (``results/paper/``, via ``layout-opt paper``);
 * :mod:`.pareto_front`: the front.json / front.csv data and summary of a traced Pareto front
-  (``results/pareto/<name>/``, via ``layout-opt pareto``).
+  (``results/pareto/<name>/``, via ``layout-opt pareto``);
+* :mod:`.verify_tables`: the stationarity table and the relaxation report (``results/verify/``);
+* :mod:`.crb`: the Cramer-Rao design study (``results/crb/``, via ``layout-opt crb-study``).
 
 Submodules are imported on use (``import layout_opt.studies`` loads none of them).
 """
