@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 
 from .geometry import UNIT_SIZES, SphereParameterisation, check_units
 from .geometry.base import MountError, SubProblem
+from .geometry.board import Board
 from .geometry.constraints import MountConstraints
 from .geometry.registry import MOUNT_NAMES, Mount, mount_class, mount_of, plane_resolution_note
 from .geometry.sites import SiteSet
@@ -99,7 +100,13 @@ class DesignProblem:
         Cube: at most this many units assigned to one face.
     max_pieces : int
         At most this many discrete pieces (cube face patterns, model-9 single-unit type patterns, orbit
-        combinations) are searched, in their stated order; the result says how many of how many.
+        combinations, board face/orientation patterns) are searched, in their stated order; the result says how
+        many of how many.
+    board : Board or None
+        Board features (plane and stack): outline, keep-outs, faces, part axes and orientations, footprint
+        (:class:`~layout_opt.geometry.board.Board`).
+    spacing : float or None
+        The stack's distance between the two boards' mid-planes [m].
     certify_tol : float
         A result is certified when the best value is within this of the closed-form bound.
     """
@@ -125,6 +132,8 @@ class DesignProblem:
     keep_out: tuple = ()
     max_per_face: int | None = None
     max_pieces: int = 8
+    board: Board | None = None
+    spacing: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "model", str(self.model))
@@ -261,7 +270,8 @@ class DesignProblem:
     def mount_constraints(self) -> MountConstraints:
         return MountConstraints(min_separation=self.min_separation,
                                 keep_out=tuple((tuple(map(float, d)), float(b)) for d, b in self.keep_out),
-                                unit_size=self.unit_size, size=self.size)
+                                unit_size=self.unit_size, size=self.size,
+                                board=self.mounting.constraint_rows(self))  # a board's own rows (None elsewhere)
 
     # -- structure ------------------------------------------------------------------------------
     @property
@@ -360,7 +370,12 @@ class DesignProblem:
         with u perpendicular to r and A, D isotropic, B = 0.
         """
         rho = self.mount_radius / self.size
-        return {k: t.bound(self.n, rho, self.units) for k, t in TERMS.items() if t.bound is not None}
+        out = {k: t.bound(self.n, rho, self.units) for k, t in TERMS.items() if t.bound is not None}
+        # the mount's own geometry may bound sharper (a board: in-plane vs out-of-plane moment arms)
+        for k, v in self.mounting.geometry_bounds(self).items():
+            if k in out and math.isfinite(v):
+                out[k] = max(out[k], v)
+        return out
 
     def value_of(self, indices: dict[str, float]) -> float:
         """The reported objective value: the index itself for one index, else sum w index^2."""

@@ -29,7 +29,8 @@ import numpy as np
 
 from .model import Layout, observation_matrix
 
-__all__ = ["Candidates", "RelaxationResult", "sphere_candidates", "cube_candidates", "relax", "selection_trace"]
+__all__ = ["Candidates", "RelaxationResult", "sphere_candidates", "cube_candidates", "relax", "selection_trace",
+           "SiteSearchResult", "branch_and_bound_sites"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -304,3 +305,352 @@ def relax(candidates: Candidates, n_units: int, *, model: str = "6", criterion: 
         gap=(polished - bound) if bound is not None else None, time_s=time.perf_counter() - t0,
         candidates=candidates,
     )
+
+
+# ----------------------------------------------------------------------------------------------------
+# Candidate sites past exact enumeration: branch and bound with the relaxation as the node bound
+# ----------------------------------------------------------------------------------------------------
+#
+# The problem. C candidates (a site with one of its allowed axis sets), grouped by site; choose m sites and
+# one candidate at each: w_c in {0, 1}, sum_{c in s} w_c <= 1 per site s, sum_c w_c = m, and no two chosen
+# sites closer than min_separation (conflicting pairs). The objective is sum_k lambda_k phi_k(w) with
+#
+#     phi_k(w) = tr ( E_k^T M_{I_k}(w)^-1 E_k ),   M(w) = sum_c w_c H_c^T H_c,
+#
+# I_k the unknowns index k needs (its target block plus the nuisance block) and E_k its target columns
+# within I_k: gdop^2 = tr of the (f, alpha) block of M^-1, p_gdop^2 = tr (S_11)^-1 = the f block of
+# (M restricted to f and the nuisance)^-1, w_gdop^2 likewise (the definitions of layout_opt.symbolic).
+# Each phi_k is convex in w (matrix_frac of an affine matrix), so relaxing w_c in [0, 1] gives a convex
+# problem whose optimum is a lower bound on every selection (Boyd & Vandenberghe, Convex Optimization,
+# sec. 7.5: the relaxed A-optimal experiment design).
+#
+# A bound that holds whatever the solver's tolerance. For convex differentiable phi and ANY w0 with M(w0)
+# positive definite (w0 need not be feasible, nor optimal),
+#
+#     phi(w) >= phi(w0) + g(w0) . (w - w0)   for every w,       g_c = -|| H_{c,I} M_I(w0)^-1 E ||_F^2,
+#
+# so min over the node's polytope W of phi >= phi(w0) - g . w0 + min_{w in W} g . w. The last term is a
+# linear programme solved exactly by sorting: every g_c <= 0, fixed candidates count with their g, and the
+# r free sites still to choose contribute their r smallest per-site minima (conflicts are not imposed in it:
+# a larger polytope, a smaller - still valid - bound; branching imposes them). This is the Frank-Wolfe
+# (Lagrangian) dual value at w0: the numerical solver (cvxpy / Clarabel) only proposes w0, the bound is
+# then evaluated from closed formulas, and lowered by a margin of 64 q eps cond(M_I(w0)) times the magnitude
+# of its terms, which exceeds the floating-point error of the Cholesky solve and the sums (Higham, Accuracy
+# and Stability of Numerical Algorithms, ch. 10). Under that standard error bound it is a proof.
+#
+# The search: best-first over nodes (sites fixed to a candidate or excluded), a child first tested with its
+# parent's w0 (no solve), solved only when that does not prune it; a node whose completions number at most
+# ``leaf_size`` is enumerated exactly; every solved node's weights are rounded to a selection (incumbent).
+# Nodes whose bound reaches the incumbent within ``rel_tol`` are pruned. When the tree is exhausted the
+# incumbent is optimal over the site list to ``rel_tol`` (relative); when ``max_nodes`` stops it first, the
+# smallest bound of the open nodes is the proven lower bound and the gap is reported.
+
+
+@dataclass(frozen=True)
+class SiteSearchResult:
+    """Outcome of :func:`branch_and_bound_sites`; objective values are sum_k lambda_k index_k^2 (traces).
+
+    Attributes
+    ----------
+    selection : tuple of int or None
+        Candidate index per chosen site (None when no selection has a finite objective).
+    value : float
+        Objective of ``selection`` (inf if none).
+    lower_bound : float
+        Proven lower bound of the objective over every feasible selection (equal to ``value`` up to
+        ``rel_tol`` when ``proven``).
+    root_bound : float
+        The relaxation's bound at the root (before branching).
+    proven : bool
+        The tree was exhausted: ``selection`` is optimal over the site list within ``rel_tol``.
+    nodes, leaves, evaluated : int
+        Relaxations solved, leaves enumerated, exact selection evaluations.
+    """
+
+    selection: tuple[int, ...] | None
+    value: float
+    lower_bound: float
+    root_bound: float
+    proven: bool
+    nodes: int
+    leaves: int
+    evaluated: int
+    time_s: float
+    rel_tol: float
+
+
+class _SiteRelaxation:
+    """The relaxation of one site problem: value, gradient, the safe bound and the parametrised cvxpy model."""
+
+    def __init__(self, rows: np.ndarray, site_of: np.ndarray, n_sites: int, n_units: int,
+                 terms: tuple[tuple[float, tuple[int, ...], int], ...]):
+        self.rows = rows  # (C, k, p)
+        self.infos = np.einsum("cki,ckj->cij", rows, rows)
+        self.site_of = site_of
+        self.n_sites = n_sites
+        self.m = n_units
+        self.terms = terms  # (weight, index set I, number of target columns t): the target is I[:t]
+        self.by_site = [np.flatnonzero(site_of == s) for s in range(n_sites)]
+        self._cvx = None
+
+    # -- closed formulas ------------------------------------------------------------------------
+    def value_grad(self, w: np.ndarray) -> tuple[float, np.ndarray, float]:
+        """(sum_k lambda_k phi_k(w), its gradient (C,), the largest cond(M_I)); (inf, 0, inf) if singular."""
+        f, g, kappa = 0.0, np.zeros(len(w)), 1.0
+        m_full = np.tensordot(w, self.infos, axes=1)
+        for lam, idx, t in self.terms:
+            mi = m_full[np.ix_(idx, idx)]
+            mi = (mi + mi.T) / 2
+            ev = np.linalg.eigvalsh(mi)
+            if not ev[0] > 1e-12 * max(ev[-1], 1e-300):
+                return math.inf, g, math.inf
+            chol = np.linalg.cholesky(mi)
+            x = np.linalg.solve(chol.T, np.linalg.solve(chol, np.eye(len(idx))[:, :t]))  # M_I^-1 E, (q, t)
+            f += lam * float(np.trace(x[:t]))
+            hx = np.einsum("ckq,qt->ckt", self.rows[:, :, list(idx)], x)
+            g -= lam * np.einsum("ckt,ckt->c", hx, hx)
+            kappa = max(kappa, float(ev[-1] / ev[0]))
+        return f, g, kappa
+
+    def lp_min(self, g: np.ndarray, fixed: dict[int, int], out: frozenset) -> float:
+        """min g . w over the node's polytope without the conflict rows (exact: a sort)."""
+        r = self.m - len(fixed)
+        val = float(sum(g[c] for c in fixed.values()))
+        mins = sorted(float(np.min(g[self.by_site[s]])) for s in range(self.n_sites)
+                      if s not in fixed and s not in out and self.by_site[s].size)
+        if r > len(mins):
+            return math.inf
+        return val + sum(mins[:r])
+
+    def bound_at(self, w0: np.ndarray, fixed: dict[int, int], out: frozenset,
+                 at: tuple[float, np.ndarray, float] | None = None) -> float:
+        """The safe lower bound of the node from the point w0 (see the comment block above); -inf if M(w0) is
+        singular."""
+        f, g, kappa = at if at is not None else self.value_grad(w0)
+        if not math.isfinite(f):
+            return -math.inf
+        lp = self.lp_min(g, fixed, out)
+        if not math.isfinite(lp):
+            return math.inf  # the node holds no selection
+        raw = f - float(g @ w0) + lp
+        q = max(len(idx) for _, idx, _ in self.terms)
+        margin = 64 * q * np.finfo(float).eps * kappa * (abs(f) + abs(float(g @ w0)) + abs(lp)) + 1e-300
+        return raw - margin
+
+    # -- the numerical relaxation (proposes w0 only) ----------------------------------------------
+    def _model(self):
+        if self._cvx is None:
+            n_c = len(self.site_of)
+            w = cp.Variable(n_c, nonneg=True)
+            lo, hi = cp.Parameter(n_c, nonneg=True), cp.Parameter(n_c, nonneg=True)
+            slo, shi = cp.Parameter(self.n_sites, nonneg=True), cp.Parameter(self.n_sites, nonneg=True)
+            incidence = np.zeros((self.n_sites, n_c))
+            for s, cs in enumerate(self.by_site):
+                incidence[s, cs] = 1.0
+            obj = 0
+            for lam, idx, t in self.terms:
+                q = len(idx)
+                sub = self.infos[:, list(idx)][:, :, list(idx)].reshape(n_c, q * q)
+                mat = cp.reshape(sub.T @ w, (q, q), order="C")
+                obj = obj + lam * cp.matrix_frac(np.eye(q)[:, :t], (mat + mat.T) / 2)
+            cons = [w >= lo, w <= hi, cp.sum(w) == self.m, incidence @ w <= shi, incidence @ w >= slo]
+            self._cvx = (cp.Problem(cp.Minimize(obj), cons), w, lo, hi, slo, shi)
+        return self._cvx
+
+    def solve(self, fixed: dict[int, int], out: frozenset, solver: str) -> np.ndarray | None:
+        """Weights near the node's relaxed optimum (None when the solver fails)."""
+        prob, w, lo, hi, slo, shi = self._model()
+        n_c = len(self.site_of)
+        lo_v, hi_v = np.zeros(n_c), np.ones(n_c)
+        slo_v, shi_v = np.zeros(self.n_sites), np.ones(self.n_sites)
+        for s, c in fixed.items():
+            hi_v[self.by_site[s]] = 0.0
+            lo_v[c] = hi_v[c] = 1.0
+            slo_v[s] = 1.0
+        for s in out:
+            hi_v[self.by_site[s]] = 0.0
+            shi_v[s] = 0.0
+        lo.value, hi.value, slo.value, shi.value = lo_v, hi_v, slo_v, shi_v
+        try:
+            prob.solve(solver=solver)
+        except cp.error.SolverError:
+            return None
+        if w.value is None or prob.status not in ("optimal", "optimal_inaccurate"):
+            return None
+        return np.clip(np.asarray(w.value, dtype=float), lo_v, hi_v)
+
+
+def _elementary(counts: list[int], r: int) -> int:
+    """Number of ways to choose r of the sites and one candidate at each (e_r of the candidate counts)."""
+    poly = [1]
+    for c in counts:
+        poly = [a + c * b for a, b in zip(poly + [0], [0] + poly, strict=True)]
+    return poly[r] if 0 <= r < len(poly) else 0
+
+
+def branch_and_bound_sites(rows: np.ndarray, site_of: np.ndarray, n_sites: int, n_units: int,
+                           terms: tuple[tuple[float, tuple[int, ...], int], ...],
+                           evaluate, *, conflicts: np.ndarray | None = None, rel_tol: float = 1e-9,
+                           max_nodes: int = 20000, leaf_size: int = 20000, solver: str | None = None,
+                           mix: float = 1e-7) -> SiteSearchResult:
+    """The best selection of ``n_units`` sites (one candidate each) by branch and bound (comment block above).
+
+    Parameters
+    ----------
+    rows : (C, k, p)
+        Scaled observation rows of the usable candidates.
+    site_of : (C,) int
+        Site of each candidate, in 0..n_sites-1 (a site may have no usable candidate).
+    terms : tuple of (weight, index set, t)
+        The objective sum weight * tr(E^T M_I^-1 E) with E the first t columns of I.
+    evaluate : callable
+        (B, n_units) candidate indices -> (B,) exact objective values (inf where singular); the same
+        function the exact enumeration uses, so both report identical values.
+    conflicts : (n_sites, n_sites) bool, optional
+        True for pairs of sites that may not be chosen together (min_separation).
+    rel_tol : float
+        A node is pruned when its bound >= incumbent (1 - rel_tol).
+    max_nodes : int
+        Relaxations solved at most (the result then reports the open nodes' bound and the gap).
+    leaf_size : int
+        Nodes with at most this many completions are enumerated exactly.
+    mix : float
+        w0 = (1 - mix) w + mix * uniform keeps M(w0) positive definite (the bound holds at any w0).
+    """
+    import heapq
+    import itertools
+
+    t0 = time.perf_counter()
+    rel = _SiteRelaxation(np.asarray(rows, dtype=float), np.asarray(site_of), n_sites, n_units, terms)
+    chosen = solver or ("CLARABEL" if "CLARABEL" in cp.installed_solvers() else "SCS")
+    n_c = len(site_of)
+    uniform = np.full(n_c, n_units / max(n_c, 1))
+    conf = np.zeros((n_sites, n_sites), dtype=bool) if conflicts is None else np.asarray(conflicts, dtype=bool)
+    best_val, best_sel = math.inf, None
+    evaluated = leaves = nodes = 0
+
+    def consider(sels: list[list[int]]) -> None:
+        nonlocal best_val, best_sel, evaluated
+        if not sels:
+            return
+        arr = np.array(sels, dtype=int)
+        vals = np.asarray(evaluate(arr), dtype=float)
+        evaluated += len(arr)
+        i = int(np.argmin(vals))
+        if vals[i] < best_val:
+            best_val, best_sel = float(vals[i]), tuple(int(c) for c in arr[i])
+
+    def ok_pair(sites_: list[int]) -> bool:
+        return not any(conf[a, b] for a, b in itertools.combinations(sites_, 2))
+
+    def round_weights(w: np.ndarray, fixed: dict[int, int], out: frozenset) -> list[int] | None:
+        sel = dict(fixed)
+        ys = sorted(((float(w[rel.by_site[s]].sum()), s) for s in range(n_sites)
+                     if s not in fixed and s not in out and rel.by_site[s].size), reverse=True)
+        for _, s in ys:
+            if len(sel) == n_units:
+                break
+            if any(conf[s, t] for t in sel):
+                continue
+            sel[s] = int(rel.by_site[s][np.argmax(w[rel.by_site[s]])])
+        return list(sel.values()) if len(sel) == n_units else None
+
+    def exchange(sel: list[int]) -> None:
+        """Best-improvement exchanges of one chosen candidate for any other usable one, until none helps."""
+        nonlocal best_val, best_sel
+        cur = list(sel)
+        cur_val = float(evaluate(np.array([cur]))[0])
+        for _ in range(50):
+            trials = []
+            used = [int(site_of[c]) for c in cur]
+            for i in range(n_units):
+                others = used[:i] + used[i + 1:]
+                for c in range(n_c):
+                    s = int(site_of[c])
+                    if c == cur[i] or s in others or any(conf[s, t] for t in others):
+                        continue
+                    trials.append(cur[:i] + [c] + cur[i + 1:])
+            if not trials:
+                break
+            vals = np.asarray(evaluate(np.array(trials)), dtype=float)
+            j = int(np.argmin(vals))
+            if not vals[j] < cur_val * (1 - 1e-12):
+                break
+            cur, cur_val = trials[j], float(vals[j])
+        consider([cur])
+
+    def completions(fixed: dict[int, int], out: frozenset) -> int:
+        free = [s for s in range(n_sites) if s not in fixed and s not in out]
+        return _elementary([len(rel.by_site[s]) for s in free], n_units - len(fixed))
+
+    def enumerate_node(fixed: dict[int, int], out: frozenset) -> None:
+        free = [s for s in range(n_sites) if s not in fixed and s not in out and rel.by_site[s].size]
+        base = list(fixed.values())
+        sels = []
+        for combo in itertools.combinations(free, n_units - len(fixed)):
+            if not ok_pair(list(combo)):
+                continue
+            for choice in itertools.product(*[rel.by_site[s] for s in combo]):
+                sels.append(base + [int(c) for c in choice])
+        consider(sels)
+
+    def point(w: np.ndarray | None) -> np.ndarray:
+        return uniform if w is None else (1 - mix) * w + mix * uniform
+
+    root: dict[int, int] = {}
+    root_out = frozenset(s for s in range(n_sites) if not rel.by_site[s].size)
+    w_root = rel.solve(root, root_out, chosen)
+    nodes += 1
+    w0 = point(w_root)
+    at0 = rel.value_grad(w0)
+    root_bound = rel.bound_at(w0, root, root_out, at0)
+    if w_root is not None:
+        start = round_weights(w_root, root, root_out)
+        if start is not None:
+            exchange(start)
+    heap = [(root_bound, 0, root, root_out, w0, at0)]
+    counter = 1
+    open_bound = math.inf
+    while heap:
+        lb, _, fixed, out, w_par, at_par = heapq.heappop(heap)
+        if lb >= best_val * (1 - rel_tol):
+            continue
+        if completions(fixed, out) <= leaf_size:
+            leaves += 1
+            enumerate_node(fixed, out)
+            continue
+        if nodes >= max_nodes:
+            open_bound = min(open_bound, lb)
+            continue
+        # branch on the free site whose weight is most fractional (ties: the heavier, then the lower index)
+        free = [s for s in range(n_sites) if s not in fixed and s not in out]
+        ys = {s: float(w_par[rel.by_site[s]].sum()) for s in free}
+        s_b = max(free, key=lambda s: (min(ys[s], 1 - ys[s]), ys[s], -s))
+        kids = [({**fixed, s_b: int(c)}, out | frozenset(int(t) for t in np.flatnonzero(conf[s_b])))
+                for c in sorted(rel.by_site[s_b], key=lambda c: -w_par[c])]
+        kids.append((fixed, out | {s_b}))
+        for kf, ko in kids:
+            ko = frozenset(s for s in ko if s not in kf)
+            free_k = [s for s in range(n_sites) if s not in kf and s not in ko and rel.by_site[s].size]
+            if len(kf) > n_units or len(kf) + len(free_k) < n_units:
+                continue
+            cheap = rel.bound_at(w_par, kf, ko, at_par)  # the parent's point: valid for the child, no solve
+            if cheap >= best_val * (1 - rel_tol):
+                continue
+            w_k = rel.solve(kf, ko, chosen)
+            nodes += 1
+            wk0 = point(w_k)
+            at_k = rel.value_grad(wk0)
+            b = max(cheap, rel.bound_at(wk0, kf, ko, at_k))
+            if w_k is not None:
+                r = round_weights(w_k, kf, ko)
+                if r is not None:
+                    consider([r])
+            if b < best_val * (1 - rel_tol):
+                heapq.heappush(heap, (b, counter, kf, ko, wk0, at_k))
+                counter += 1
+    proven = not math.isfinite(open_bound)
+    lower = min(best_val, open_bound) if math.isfinite(best_val) else (open_bound if not proven else math.inf)
+    return SiteSearchResult(selection=best_sel, value=best_val, lower_bound=float(lower), root_bound=float(root_bound),
+                            proven=proven, nodes=nodes, leaves=leaves, evaluated=evaluated,
+                            time_s=time.perf_counter() - t0, rel_tol=rel_tol)

@@ -215,6 +215,16 @@ def kkt_conditions(grad: np.ndarray, cons: np.ndarray, jac: np.ndarray, scales: 
     active = tuple(int(i) for i in np.flatnonzero(cons >= -tol.active * scales)) if m else ()
     a_red = jac[list(active)].T if active else np.zeros((d, 0))
     lam_a = np.linalg.lstsq(a_red, -grad, rcond=None)[0] if active else np.zeros(0)
+    if active and np.min(lam_a) < -tol.dual:
+        # a degenerate active set (more active rows than free directions, e.g. a board's footprint, separation
+        # and edge rows at one unit) has many multiplier vectors; KKT asks for one with lambda >= 0: the
+        # non-negative least-squares one, when it fits the gradient as well
+        from scipy.optimize import nnls
+
+        lam_nn, _ = nnls(a_red, -grad, maxiter=50 * max(a_red.shape))
+        if np.linalg.norm(grad + a_red @ lam_nn) <= max(np.linalg.norm(grad + a_red @ lam_a), 1e-300) + \
+                tol.gradient * (1 + abs(fval)):
+            lam_a = lam_nn
     lam = np.zeros(m)
     lam[list(active)] = lam_a
     resid = grad + a_red @ lam_a
@@ -546,7 +556,7 @@ def _verify_enumerated(problem: DesignProblem, layout: Layout, status: str | Non
     closed-form bound by the same rule as :func:`layout_opt.optimize.optimize`.
     """
     from .geometry.constraints import constraint_report
-    from .geometry.sites import enumerate_sites
+    from .geometry.sites import optimal_sites
 
     mount = problem.mounting
     try:
@@ -560,10 +570,14 @@ def _verify_enumerated(problem: DesignProblem, layout: Layout, status: str | Non
     rep = evaluate_model(lay, problem.model)
     ind = {"p_gdop": rep.indices.p_gdop, "w_gdop": rep.indices.w_gdop, "gdop": rep.indices.gdop}
     value = problem.value_of(ind)
-    best = enumerate_sites(problem.sites, problem.n, problem.units, problem.size, problem.model, problem.objective,
-                           min_separation=problem.min_separation, keep_out=problem.keep_out, name=problem.name)
-    rb = evaluate_model(best.layout, problem.model).indices
-    best_value = problem.value_of({"p_gdop": rb.p_gdop, "w_gdop": rb.w_gdop, "gdop": rb.gdop})
+    # the exact optimum over the site list: enumeration, or past its limit the branch and bound (which proves it)
+    best = optimal_sites(problem.sites, problem.n, problem.units, problem.size, problem.model, problem.objective,
+                         min_separation=problem.min_separation, keep_out=problem.keep_out, name=problem.name)
+    if best is None:
+        best_value = math.inf
+    else:
+        rb = evaluate_model(best.layout, problem.model).indices
+        best_value = problem.value_of({"p_gdop": rb.p_gdop, "w_gdop": rb.w_gdop, "gdop": rb.gdop})
     cons = problem.mount_constraints
     report = constraint_report(cons, lay.positions) if cons.active else {}
     viol = max([report.get("min_separation", {}).get("violation", 0.0)]
@@ -572,10 +586,14 @@ def _verify_enumerated(problem: DesignProblem, layout: Layout, status: str | Non
     feasible = viol <= 1e-12 and exact
     excess = value - best_value
     etol = 1e-9 * max(1.0, abs(best_value))
-    optimal = bool(feasible and math.isfinite(value) and excess <= etol)
+    # a branch and bound stopped at its node limit proves nothing beyond its bound: then optimal only at the bound
+    proven = best is not None and best.proof != "bound"
+    optimal = bool(feasible and math.isfinite(value) and excess <= etol and proven)
+    how = ("no finite selection" if best is None else f"{best.evaluated} selections enumerated" if best.proof ==
+           "enumeration" else f"{best.proof}, {best.nodes} relaxations, {best.evaluated} selections evaluated")
     checks = (
         Check("enumeration", float(excess), etol, optimal,
-              f"objective minus the exact optimum over the site list ({best.evaluated} selections enumerated)"),
+              f"objective minus the exact optimum over the site list ({how})"),
         Check("primal_feasibility", float(viol), 1e-12, viol <= 1e-12,
               "min_separation [m] and keep-out [deg] violations of the selection"),
     )

@@ -65,7 +65,7 @@ SMOOTH = _smooth_cases()
 
 
 def test_every_mount_is_registered_with_examples_of_its_own_class():
-    assert tuple(MOUNTS) == MOUNT_NAMES == ("sphere", "cube", "plane", "cylinder", "sites")
+    assert tuple(MOUNTS) == MOUNT_NAMES == ("sphere", "cube", "plane", "cylinder", "sites", "stack")
     for name, cls in MOUNTS.items():
         assert cls.name == name and issubclass(cls, Mount)
     for cls in MOUNT_CLASSES:

@@ -43,7 +43,8 @@ def _err(change: dict, *, drop: tuple = ()) -> str:
 
 CASES = [
     ({"colour": "red"}, "prob.yaml: colour: unknown key (allowed: name, description, n, size, mount, half_width, "
-                        "height, sites, symmetry, min_separation, keep_out, max_per_face, max_pieces, units, axes, "
+                        "height, sites, symmetry, min_separation, keep_out, max_per_face, max_pieces, board, spacing, "
+                        "units, axes, "
                         "model, objective, constraints, certify_tol, references, solver, sensitivity, pareto)"),
     ({"n": 11}, "prob.yaml: n: n = 11 is not a multiple of the unit size 2 (units: dual)"),
     ({"n": 10, "units": "triaxial", "axes": "free", "model": "6"},
@@ -67,8 +68,8 @@ CASES = [
      "prob.yaml: axes: model 11 assumes u.r = 0 for every sensor, which on the sphere means tangent axes; got "
      "axes: free (set axes: tangent)"),
     ({"model": "7"}, "prob.yaml: model: expected one of '6', '9', '11', '12', got '7'"),
-    ({"mount": "box"}, "prob.yaml: mount: expected one of 'sphere', 'cube', 'plane', 'cylinder' or 'sites', "
-                       "got 'box'"),
+    ({"mount": "box"}, "prob.yaml: mount: expected one of 'sphere', 'cube', 'plane', 'cylinder', 'sites' or "
+                       "'stack', got 'box'"),
     ({"size": -1}, "prob.yaml: size: expected a positive finite number (a [m]: sphere radius, cube half-side, "
                    "board half-length or cylinder radius), got -1"),
     # issue 4: mounts, symmetry, mounting constraints

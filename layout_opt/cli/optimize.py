@@ -160,7 +160,13 @@ def _summary(result, data: dict, out: Path) -> str:
         if key == "min_separation":
             lines.append(f"min_separation {rep['required']:g} m: achieved {rep['achieved']:.6g} m"
                          + (f", VIOLATED by {rep['violation']:.3g} m" if rep["violation"] > 1e-9 else ""))
-        else:
+        elif key == "board":  # a board's outline, keep-outs and footprints (layout_opt.geometry.board)
+            gaps = [f"{k['keep_out']} {k['nearest_gap'] * 1e3:.4g} mm" for k in rep["keep_outs"]]
+            if "footprints" in rep:
+                gaps.append(f"footprints {rep['footprints']['nearest_gap'] * 1e3:.4g} mm")
+            lines.append(f"board clearances (required {rep['clearance'] * 1e3:g} mm): " + ", ".join(gaps)
+                         + (f"; VIOLATED by {rep['violation']:.3g} m" if rep["violation"] > 1e-9 else ""))
+        elif key == "keep_out":
             for cone in rep:
                 bad = " (VIOLATED)" if cone["violation_deg"] > 1e-7 else ""
                 lines.append(f"keep-out cone {cone['angle_deg']:g} deg around {cone['direction']}: nearest unit at "

@@ -16,7 +16,17 @@
     references: [layouts/x.yaml] # optional: layout files (relative to this file) evaluated as start points
     solver: {name: ipopt, starts: 20, seed: 0, workers: 1, options: {}}
     # mounts (issue 4): cube (size = half-side a), plane (half_width: b, board |x| <= a, |y| <= b, z = 0),
-    # cylinder (size = radius R, height: h, lateral surface), sites (sites: [{point: [x, y, z], axes: [...]}])
+    # cylinder (size = radius R, height: h, lateral surface), sites (sites: [{point: [x, y, z], axes: [...]}]),
+    # stack (spacing: s, two boards at z = -+s/2); plane and stack take a board: section (issue 12):
+    board:                       # lengths in metres, the board's own coordinates
+      outline: {polygon: [[x, y], ...]}             # or {rectangle: {center: [x, y], size: [w, l]}}
+      keep_out: [{circle: {center: [x, y], radius: r}}, {rectangle: {...}, faces: [top]}, {polygon: [...]}]
+      faces: [top]               # top | bottom | [top, bottom] (needs thickness)
+      thickness: 0.0016
+      part_axes: [[1, 0, 0]]     # the part's axes in its own frame (alternatives; sets for dual/triaxial)
+      orientations: [0, 90, 180, 270]   # turns about the face normal [deg]
+      footprint: [0.003, 0.003]  # w x l [m]; footprints may not overlap
+      clearance: 0.0002          # gap between footprints and to keep-outs [m]
     symmetry: Oh                 # optional point group (sphere): union of orbits of seed units; also
                                  # "mirror:xy" or {mirror: xy|yz|zx}
     min_separation: 0.01         # optional [m] between units
@@ -134,6 +144,127 @@ class SiteSpec(BaseModel):
         return as_vector3(v)
 
 
+def _as_xy(v: Any) -> tuple[float, float]:
+    import math
+
+    if not isinstance(v, (list, tuple)) or len(v) != 2 or any(
+            isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(float(x)) for x in v):
+        raise ValueError(f"expected two finite numbers [x, y] [m], got {v!r}")
+    return float(v[0]), float(v[1])
+
+
+def _as_size2(v: Any) -> tuple[float, float]:
+    w, h = _as_xy(v)
+    if not (w > 0 and h > 0):
+        raise ValueError(f"expected a positive width and length [w, l] [m], got {v!r}")
+    return w, h
+
+
+def _as_points(v: Any) -> list[tuple[float, float]]:
+    if not isinstance(v, list) or len(v) < 3:
+        raise ValueError(f"expected a list of at least 3 vertices [[x, y], ...] [m], got {v!r}")
+    return [_as_xy(p) for p in v]
+
+
+class CircleSpec(BaseModel):
+    """``{center: [x, y], radius: r}`` [m]."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    center: Any
+    radius: Any
+
+    @field_validator("center", mode="before")
+    @classmethod
+    def _c(cls, v: Any) -> tuple[float, float]:
+        return _as_xy(v)
+
+    @field_validator("radius", mode="before")
+    @classmethod
+    def _r(cls, v: Any) -> float:
+        return as_positive(v, "radius [m]")
+
+
+class RectangleSpec(BaseModel):
+    """``{center: [x, y], size: [w, l]}`` [m] (sides along the board's x and y)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    center: Any = (0.0, 0.0)
+    size: Any
+
+    @field_validator("center", mode="before")
+    @classmethod
+    def _c(cls, v: Any) -> tuple[float, float]:
+        return _as_xy(v)
+
+    @field_validator("size", mode="before")
+    @classmethod
+    def _s(cls, v: Any) -> tuple[float, float]:
+        return _as_size2(v)
+
+
+class ShapeSpec(BaseModel):
+    """Exactly one of ``circle``, ``rectangle``, ``polygon`` (keep-outs: plus the ``faces`` they apply to)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    circle: CircleSpec | None = None
+    rectangle: RectangleSpec | None = None
+    polygon: Any = None
+    faces: list[Literal["top", "bottom"]] | None = None
+
+    @field_validator("polygon", mode="before")
+    @classmethod
+    def _p(cls, v: Any) -> list | None:
+        return None if v is None else _as_points(v)
+
+    @model_validator(mode="after")
+    def _one(self) -> ShapeSpec:
+        given = [k for k in ("circle", "rectangle", "polygon") if getattr(self, k) is not None]
+        if len(given) != 1:
+            raise ValueError("expected exactly one of circle: {center, radius}, rectangle: {center, size}, "
+                             f"polygon: [[x, y], ...], got {given or 'none'}")
+        return self
+
+
+class BoardSpec(BaseModel):
+    """The ``board:`` section (mounts plane and stack), lengths in metres in the board's own coordinates."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    outline: ShapeSpec | None = None
+    keep_out: list[ShapeSpec] = Field(default_factory=list)
+    faces: list[Literal["top", "bottom"]] = Field(default_factory=lambda: ["top"])
+    thickness: Any = 0.0
+    part_axes: list[Any] | None = None
+    orientations: list[Any] | None = None
+    footprint: Any = None
+    clearance: Any = 0.0
+
+    @field_validator("thickness", "clearance", mode="before")
+    @classmethod
+    def _len(cls, v: Any) -> float:
+        return as_nonnegative(v, "length [m]")
+
+    @field_validator("footprint", mode="before")
+    @classmethod
+    def _fp(cls, v: Any) -> tuple[float, float] | None:
+        return None if v is None else _as_size2(v)
+
+    @field_validator("orientations", mode="before")
+    @classmethod
+    def _or(cls, v: Any) -> list[float] | None:
+        import math
+
+        if v is None:
+            return None
+        if not isinstance(v, list) or not v or any(
+                isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(float(x)) for x in v):
+            raise ValueError(f"expected a non-empty list of angles [deg], got {v!r}")
+        return [float(x) for x in v]
+
+
 class SolverSpec(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
@@ -162,6 +293,8 @@ class ProblemFile(BaseModel):
     keep_out: list[KeepOutSpec] = Field(default_factory=list)
     max_per_face: int | None = Field(default=None, ge=1)
     max_pieces: int = Field(default=8, ge=1)
+    board: BoardSpec | None = None  # mounts plane and stack: outline, keep-outs, faces, parts, footprint
+    spacing: Any = None  # mount stack: distance between the two boards' mid-planes [m]
     units: Literal["single", "dual", "triaxial"]
     axes: Literal["free", "tangent", "aligned"]
     model: Any = "6"
@@ -193,7 +326,7 @@ class ProblemFile(BaseModel):
             return f"mirror:{v['mirror']}"
         raise ValueError(f"expected a point-group name (e.g. Oh, D4, mirror:xy) or {{mirror: xy|yz|zx}}, got {v!r}")
 
-    @field_validator("half_width", "height", "min_separation", mode="before")
+    @field_validator("half_width", "height", "min_separation", "spacing", mode="before")
     @classmethod
     def _lengths(cls, v: Any) -> float | None:
         return None if v is None else as_positive(v, "length [m]")
@@ -250,6 +383,7 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
     if len(iso) > 1:
         raise InputError("at most one isolable constraint", file=file, key="constraints")
     sites = _sites(spec, file) if spec.sites is not None else None
+    board = _board(spec, file) if spec.board is not None else None
     for key in MOUNT_KEYS:  # a mount's own keys (half_width, height, sites) are an error on other mounts
         if getattr(spec, key) is not None and key not in MOUNTS[spec.mount].keys:
             owners = ", ".join(name for name, cls in MOUNTS.items() if key in cls.keys)
@@ -265,7 +399,7 @@ def _build(data: dict[str, Any], *, file: str | None) -> tuple[DesignProblem, So
             half_width=spec.half_width, height=spec.height, sites=sites, symmetry=spec.symmetry,
             min_separation=spec.min_separation,
             keep_out=tuple((tuple(k.direction), k.angle_deg) for k in spec.keep_out),
-            max_per_face=spec.max_per_face, max_pieces=spec.max_pieces,
+            max_per_face=spec.max_per_face, max_pieces=spec.max_pieces, board=board, spacing=spec.spacing,
         )
     except ProblemError as exc:
         raise InputError(str(exc), file=file, key=exc.key) from None
@@ -318,6 +452,77 @@ def _sites(spec: ProblemFile, file: str | None):
     if not points:
         raise InputError("the site list is empty", file=file, key="sites")
     return SiteSet(tuple(points), tuple(axes))
+
+
+def _board(spec: ProblemFile, file: str | None):
+    """The :class:`~layout_opt.geometry.board.Board` of the ``board:`` section (one-line errors with key paths)."""
+    import numpy as np
+
+    from ..geometry.board import Board, KeepOut, Polygon, rectangle
+
+    b = spec.board
+    k = UNIT_SIZES[spec.units]
+
+    def shape(sh: ShapeSpec, key: str):
+        try:
+            if sh.rectangle is not None:
+                return "rectangle", rectangle(sh.rectangle.center, sh.rectangle.size)
+            if sh.polygon is not None:
+                return "polygon", Polygon.of(sh.polygon)
+        except ValueError as exc:
+            raise InputError(str(exc), file=file, key=key + (".polygon" if sh.polygon is not None else
+                                                             ".rectangle")) from None
+        return "circle", None
+
+    outline, outline_kind = None, "rectangle"
+    if b.outline is not None:
+        if b.outline.circle is not None or b.outline.faces is not None:
+            raise InputError("an outline is a rectangle: {center, size} or a polygon: [[x, y], ...] (no circle, "
+                             "no faces)", file=file, key="board.outline")
+        outline_kind, outline = shape(b.outline, "board.outline")
+    keep = []
+    for i, sh in enumerate(b.keep_out):
+        kind, poly = shape(sh, f"board.keep_out[{i}]")
+        faces = tuple(dict.fromkeys(sh.faces)) if sh.faces else ("top", "bottom")
+        label = f"keep_out[{i}] ({kind})"
+        if kind == "circle":
+            keep.append(KeepOut("circle", center=sh.circle.center, radius=sh.circle.radius, faces=faces, label=label))
+        else:
+            keep.append(KeepOut(kind, polygon=poly, faces=faces, label=label))
+    part_axes = None
+    if b.part_axes is not None:
+        part_axes = []
+        entries = b.part_axes
+        # single parts: a list of alternative axes [[x, y, z], ...]; dual / triaxial: one set [[...], [...]] or
+        # alternative sets [[[...], [...]], ...]
+        flat = all(isinstance(e, (list, tuple)) and e and not isinstance(e[0], (list, tuple)) for e in entries)
+        sets = [[e] for e in entries] if (k == 1 and flat) else ([entries] if flat else entries)
+        for j, entry in enumerate(sets):
+            key = f"board.part_axes[{j}]" if not (flat and k > 1) else "board.part_axes"
+            try:
+                vecs = [as_vector3(v, nonzero=True) for v in entry]
+            except (ValueError, TypeError):
+                raise InputError(f"expected {'vectors [x, y, z]' if k == 1 else f'sets of {k} vectors'} "
+                                 f"({spec.units} parts), got {entry!r}", file=file, key=key) from None
+            if len(vecs) != k:
+                raise InputError(f"a {spec.units} part has {k} axes, got {len(vecs)}", file=file, key=key)
+            u = np.array(vecs) / np.linalg.norm(vecs, axis=1, keepdims=True)
+            if np.max(np.abs(u @ u.T - np.eye(k))) > 1e-6:
+                raise InputError("the axes of a part must be mutually orthogonal", file=file, key=key)
+            part_axes.append(tuple(tuple(float(x) for x in v) for v in u))
+    if b.orientations is not None and part_axes is None:
+        raise InputError("orientations turn the part's datasheet axes: give board.part_axes too", file=file,
+                         key="board.orientations")
+    try:
+        return Board(outline=outline, outline_kind=outline_kind, keep_outs=tuple(keep), faces=tuple(b.faces),
+                     thickness=b.thickness, part_axes=tuple(part_axes) if part_axes else None,
+                     orientations=tuple(b.orientations) if b.orientations else (0.0,), footprint=b.footprint,
+                     clearance=b.clearance)
+    except ValueError as exc:
+        msg = str(exc)
+        key = ("board.thickness" if "thickness" in msg else "board.faces" if "faces" in msg else
+               "board.orientations" if "orientation" in msg else "board")
+        raise InputError(msg, file=file, key=key) from None
 
 
 def load_problem(path: str | Path) -> tuple[DesignProblem, SolverSpec]:

@@ -10,6 +10,8 @@ With X = r / a (one row per sensor; a unit's sensors share a row value) and unit
 mount except a plane board through the origin, where a cone is measured from the origin too).
 Both are polynomial / algebraic in X, so exact derivatives come with the rest of the CasADi graph.
 ``max_per_face`` (cube) is not a smooth constraint: it removes face-count patterns before solving.
+A board's outline, keep-outs and footprints add their own rows (:class:`~layout_opt.geometry.board.BoardRows`,
+``board``): exact signed distances, C^1 and piecewise C^2 on the feasible side.
 
 Provable infeasibility (:func:`separation_infeasible`):
 
@@ -47,20 +49,25 @@ class MountConstraints:
         Sensors per unit (consecutive sensors share a point).
     size : float
         a [m] (the normalising length of X).
+    board : BoardRows or None
+        The rows of a board's outline, keep-outs and footprints (after the separation and cone rows).
     """
 
     min_separation: float | None = None
     keep_out: tuple[tuple[tuple[float, float, float], float], ...] = ()
     unit_size: int = 1
     size: float = 1.0
+    board: object | None = None
 
     @property
     def active(self) -> bool:
-        return self.min_separation is not None or bool(self.keep_out)
+        return self.min_separation is not None or bool(self.keep_out) or (self.board is not None and
+                                                                            self.board.has_rows)
 
     def n_rows(self, n: int) -> int:
         m = n // self.unit_size
-        return (m * (m - 1) // 2 if self.min_separation is not None else 0) + m * len(self.keep_out)
+        board = self.board.n_rows(n) if self.board is not None else 0
+        return (m * (m - 1) // 2 if self.min_separation is not None else 0) + m * len(self.keep_out) + board
 
     def sx(self, x):
         """The c <= 0 rows as a CasADi column (x: N x 3 SX of r / a)."""
@@ -80,6 +87,8 @@ class MountConstraints:
             cb = math.cos(math.radians(beta))
             for p in pts:
                 rows.append(ca.dot(p, ca.DM(nv)) - cb * ca.sqrt(ca.dot(p, p) + 1e-12))
+        if self.board is not None:
+            rows += self.board.sx(x)
         return ca.vertcat(*rows) if rows else ca.SX(0, 1)
 
 
@@ -103,6 +112,8 @@ def constraint_report(cons: MountConstraints, positions: np.ndarray) -> dict:
             cones.append({"direction": list(map(float, nv)), "angle_deg": beta, "achieved_deg": amin,
                           "violation_deg": max(0.0, beta - amin)})
         out["keep_out"] = cones
+    if cons.board is not None and cons.board.has_rows:
+        out["board"] = cons.board.report(positions)
     return out
 
 

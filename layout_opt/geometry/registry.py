@@ -27,6 +27,7 @@ here, registered in :data:`MOUNTS`, with its :meth:`Mount.examples`; the contrac
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -34,8 +35,25 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..model import Layout, gdop_indices
-from ..terms import INDEX_TERMS
+from ..terms import INDEX_TERMS, TERMS
 from .base import MountError, SubProblem
+from .board import (
+    MIN_CLEARANCE,
+    Board,
+    BoardRows,
+    KeepOut,
+    Pieces,
+    Polygon,
+    board_bounds,
+    board_pieces,
+    board_slots,
+    pattern_label,
+    piece_parameterisation,
+    rectangle,
+    sketch,
+    top_view,
+    units_of_layout,
+)
 from .constraints import ball_packing, cap_packing, disc_packing
 from .faces import FacePattern, face_patterns
 from .model9 import TYPE_NAMES, Model9SinglePattern, model9_single_patterns, types_of_counts
@@ -47,10 +65,11 @@ from .mounts import (
     cube_face_patterns,
     faces_of_counts,
 )
-from .sites import MAX_SELECTIONS, SiteSet, count_selections
+from .sites import MAX_SELECTIONS, SiteSet, count_selections, unobservable
 from .units import UNIT_SIZES
 
-__all__ = ["Mount", "Sphere", "SymmetricSphere", "Cube", "Plane", "Cylinder", "Sites", "MountDrawing", "MOUNTS",
+__all__ = ["Mount", "Sphere", "SymmetricSphere", "Cube", "Plane", "Cylinder", "Sites", "Stack", "MountDrawing",
+           "MOUNTS",
            "MOUNT_NAMES", "MOUNT_KEYS", "MOUNT_CLASSES", "mount_class", "mount_of", "mount_from_fields",
            "plane_resolution_note"]
 
@@ -66,11 +85,16 @@ class MountDrawing:
         (M, 3) [m] marker points (candidate sites), possibly empty.
     extent : float
         Half-extent of the mount [m] (the axes limits cover it).
+    board, top_view
+        Boards only: the 2-D sketch (outline and keep-outs) and, when :meth:`Mount.drawing` was given a layout,
+        its top view (chip footprints, axes, label anchors that do not collide).
     """
 
     lines: tuple[np.ndarray, ...]
     points: np.ndarray
     extent: float
+    board: Any = None  # a board's top-view sketch (:class:`~.board.BoardSketch`: outline, keep-outs), or None
+    top_view: Any = None  # with a layout: :class:`~.board.TopView` (chips, footprints, axes, label anchors)
 
 
 def _no_points() -> np.ndarray:
@@ -113,7 +137,8 @@ class Mount:
     # -- construction ---------------------------------------------------------------------------
     @classmethod
     def from_fields(cls, size: float, *, half_width: float | None = None, height: float | None = None,
-                    sites: SiteSet | None = None, symmetry: str | None = None) -> Mount:
+                    sites: SiteSet | None = None, symmetry: str | None = None, board: Board | None = None,
+                    spacing: float | None = None) -> Mount:
         """The mount from the problem file's fields (fields of other mounts are ignored here; the problem
         file rejects them)."""
         return cls(size=size)  # type: ignore[call-arg]
@@ -191,6 +216,15 @@ class Mount:
         """The piece ``layout`` lies on (ValueError saying why it fits none)."""
         raise NotImplementedError
 
+    def geometry_bounds(self, problem) -> dict[str, float]:
+        """Proven lower bounds of the indices from the mount's own geometry, sharper than the sphere-type bound
+        with the bounding radius (the problem's bound is the larger of the two); {} when the mount has none."""
+        return {}
+
+    def constraint_rows(self, problem):
+        """The mount's own constraint rows (a board's outline, keep-outs, footprints), or None."""
+        return None
+
     def box_bounds(self, piece: SubProblem) -> tuple[np.ndarray, np.ndarray]:
         """(lb, ub) of the piece's theta, each (n_params,): the bounds a verifier treats as constraints
         where they are active (at a normalised theta only the geometric ones can be)."""
@@ -257,7 +291,8 @@ class Sphere(Mount):
     exact_models: ClassVar[tuple[str, ...]] = ("9", "11")
 
     @classmethod
-    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None) -> Mount:
+    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None, board=None,
+                    spacing=None) -> Mount:
         if symmetry is not None:
             return SymmetricSphere(size=size, group=symmetry)
         return cls(size=size)
@@ -567,40 +602,291 @@ def plane_resolution_note(units: str, axes: str) -> str:
             "alpha_x, alpha_y unobserved)")
 
 
-@dataclass(frozen=True)
-class Plane(Mount):
-    """The board |x| <= a, |y| <= b, z = 0 (``size`` = a [m], ``half_width`` = b [m]).
+@functools.lru_cache(maxsize=64)
+def _pieces_of(board: Board, levels: tuple, size: float, n_units: int, units: str, axes: str, objective: tuple,
+               invariant: bool) -> Pieces:
+    return board_pieces(board, levels, size, n_units, units, axes, objective, invariant=invariant)
 
-    One piece; the board coordinates p in [-1, 1]^2 are box bounds (the board's edges and corners).
+
+@functools.lru_cache(maxsize=64)
+def _bounds_of(board: Board, levels: tuple, size: float, n: int, units: str, axes: str) -> dict:
+    return board_bounds(board, levels, size, n, units, axes)
+
+
+def _fmt_bounds(b: dict) -> str:
+    return ", ".join(f"{k} >= {v:.6g}" for k, v in b.items() if k in ("p_gdop", "w_gdop", "gdop"))
+
+
+class _Boarded:
+    """What the plane with ``board:`` and the two-board stack share: levels, pieces over (level, axis class),
+    the board's rows, bounds, notes, drawing and geometry (:mod:`.board`)."""
+
+    size: float
+    board: Board | None
+
+    # -- the board as resolved -----------------------------------------------------------------
+    def features(self) -> Board | None:
+        return self.board
+
+    def board_levels(self) -> tuple:
+        return self.features().levels(self.stack_spacing())
+
+    def stack_spacing(self) -> float | None:
+        return None
+
+    def _invariant(self, problem) -> bool:
+        return set(problem.objective_terms) <= set(INDEX_TERMS) and not problem.constraints
+
+    def _pieces(self, problem) -> Pieces:
+        return _pieces_of(self.features(), self.board_levels(), self.size, problem.n_units, problem.units,
+                          problem.axes, problem.objective, self._invariant(problem))
+
+    # -- checks ------------------------------------------------------------------------------------
+    def check_board(self, problem) -> None:
+        brd = self.features()
+        k = problem.unit_size
+        x0, x1, y0, y1 = brd.centre_box()
+        if not (x0 < x1 and y0 < y1):
+            raise MountError(f"a part of footprint {brd.footprint[0]:g} x {brd.footprint[1]:g} m does not fit the "
+                             "outline", key="board.footprint")
+        if brd.part_axes is not None:
+            for i, a in enumerate(brd.part_axes):
+                if len(a) != k:
+                    raise MountError(f"a {problem.units} part has {k} axes, part_axes[{i}] has {len(a)}",
+                                     key=f"board.part_axes[{i}]")
+            classes = [c for lv in self.board_levels() for c in brd.classes(lv, problem.units)]
+            if problem.axes == "tangent" and any(abs(u[2]) > 1e-12 for c in classes for u in c.axes):
+                raise MountError("axes: tangent needs every part axis in the board plane in every orientation "
+                                 "(a part axis has a z component); use axes: free", key="axes")
+            if problem.axes == "aligned" and not all(
+                    np.allclose(np.sort(np.abs(np.asarray(c.axes)), axis=0)[::-1].sum(axis=0), 1.0)
+                    and np.allclose(np.abs(np.asarray(c.axes)) @ np.abs(np.asarray(c.axes)).T, np.eye(3))
+                    for c in classes):
+                raise MountError("axes: aligned needs the part's axes along the board's axes in every orientation "
+                                 "(turns in 90-degree steps of a body-aligned triad); use axes: free", key="axes")
+        if brd.footprint is not None:
+            w, ell = brd.footprint
+            cap = len(self.board_levels()) * brd.outline.area
+            if problem.n_units * w * ell > cap * (1 + 1e-12):
+                raise MountError(f"{problem.n_units} footprints of {w:g} x {ell:g} m cover "
+                                 f"{problem.n_units * w * ell:.4g} m^2, more than the {len(self.board_levels())} "
+                                 f"face(s) of the outline ({cap:.4g} m^2)", key="board.footprint")
+        try:
+            pcs = self._pieces(problem)
+        except ValueError as exc:
+            raise MountError(str(exc), key="board") from None
+        if not pcs.patterns:
+            raise MountError("no pattern of " + ("parts, orientations and faces" if brd.part_axes is not None else
+                                                 "faces") + " observes every unknown: " + self._unobserved(problem),
+                             key="board.part_axes" if brd.part_axes is not None else "axes")
+
+    def _unobserved(self, problem) -> str:
+        brd = self.features()
+        if brd.part_axes is None:
+            return "in-plane (tangent) axes on a flat board never observe f_z, alpha_x, alpha_y (use axes: free)"
+        classes = [c for lv in self.board_levels() for c in brd.classes(lv, problem.units)]
+        u = np.array([v for c in classes for v in c.axes])
+        what = (("f_x (no axis with an x component)", 0), ("f_y (no axis with a y component)", 1),
+                ("f_z and alpha_x, alpha_y (no axis with a z component)", 2))
+        lost = [n for n, j in what if np.all(np.abs(u[:, j]) < 1e-12)]
+        return "; ".join(lost) or "too few units for the axis classes (every pattern leaves A or D singular)"
+
+    def separation_infeasible(self, d, n_units):
+        """Discs of radius d/2 around same-level units are disjoint inside the hull grown by d/2 (Steiner):
+        at most (A + P d/2 + pi d^2/4) / (pi d^2/4) per level."""
+        brd = self.features()
+        if brd is None or n_units < 2:
+            return super().separation_infeasible(d, n_units)  # type: ignore[misc]
+        hull = brd.outline.convex_hull()
+        per = math.floor((hull.area + hull.perimeter * d / 2 + math.pi * d * d / 4) / (math.pi * d * d / 4) + 1e-12)
+        levels = len(self.board_levels())
+        if n_units > levels * per:
+            return (f"disc packing bound: discs of radius d/2 = {d / 2:g} m around the units of one face are disjoint "
+                    f"inside the outline's hull grown by d/2, so at most {per} units fit per face, {levels * per} on "
+                    f"{levels} face(s), not {n_units}")
+        return None
+
+    # -- pieces --------------------------------------------------------------------------------------
+    def board_pieces(self, problem) -> tuple[SubProblem, ...]:
+        pcs = self._pieces(problem)
+        brd, levels = self.features(), self.board_levels()
+        out = []
+        for pattern, floor in zip(pcs.patterns, pcs.floors, strict=True):
+            unit_slots = [i for i, c in enumerate(pattern) for _ in range(c)]
+            par = piece_parameterisation(brd, levels, pcs.slots, unit_slots, problem.n, self.size, problem.units,
+                                         problem.axes)
+            out.append(SubProblem(pattern_label(pattern, pcs.slots, levels), par, problem.compiled_model, floor))
+        return tuple(out)
+
+    def board_piece_of_layout(self, problem, layout: Layout) -> SubProblem:
+        pcs = self._pieces(problem)
+        brd, levels = self.features(), self.board_levels()
+        if layout.n != problem.n:
+            raise ValueError(f"the layout has {layout.n} accelerometers, the problem {problem.n}")
+        unit_slots, axes = units_of_layout(brd, levels, pcs.slots, layout.replace(size=self.size), problem.units)
+        par = piece_parameterisation(brd, levels, pcs.slots, unit_slots, problem.n, self.size, problem.units,
+                                     problem.axes, unit_axes=axes)
+        if list(unit_slots) == sorted(unit_slots):
+            counts = [unit_slots.count(i) for i in range(len(pcs.slots))]
+            label = pattern_label(counts, pcs.slots, levels)
+        else:
+            label = "board " + " ".join(pcs.slots[i].label(levels) for i in unit_slots)
+        return SubProblem(label, par, problem.compiled_model, -math.inf)
+
+    # -- facts ---------------------------------------------------------------------------------------
+    def board_radius(self) -> float:
+        v = self.features().outline.array
+        return float(max(math.sqrt(float(np.max(np.sum(v * v, axis=1))) + lv.z ** 2) for lv in self.board_levels()))
+
+    def board_bounds(self, problem) -> dict[str, float]:
+        return dict(_bounds_of(self.features(), self.board_levels(), self.size, problem.n, problem.units,
+                               problem.axes))
+
+    def constraint_rows(self, problem):
+        if self.features() is None:
+            return None
+        rows = BoardRows.of(self.features(), self.board_levels(), self.size, problem.unit_size)
+        return rows if rows.has_rows else None
+
+    def board_notes(self, problem) -> list[str]:
+        brd, levels = self.features(), self.board_levels()
+        pcs = self._pieces(problem)
+        done = min(problem.max_pieces, len(pcs.patterns))
+        out = []
+        lv = ", ".join(f"{x.name} z = {x.z * 1e3:g} mm" for x in levels)
+        if brd.part_axes is not None:
+            n_cls = len(pcs.slots)
+            what = (f"parts {', '.join(str([list(map(float, u)) for u in a]) for a in brd.part_axes)} (part frame) "
+                    f"turned by {', '.join(f'{o:g}' for o in brd.orientations)} deg; {n_cls} (level, axis class) slots")
+        else:
+            what = f"continuous {problem.axes} axes; {len(pcs.slots)} level(s)"
+        sym = f" up to the mount's symmetry group of order {pcs.group_order}" if pcs.group_order > 1 else ""
+        rest = pcs.floors[done] if done < len(pcs.floors) else None
+        single = len(problem.objective) == 1 and problem.objective[0][1] == 1.0
+        shown = (lambda t: math.sqrt(t)) if single else (lambda t: t)
+        out.append(
+            f"board levels: {lv}; {what}; {pcs.total} count patterns{sym}, {pcs.dropped} unobservable (infinite "
+            f"floor) dropped, searched {done} of {len(pcs.patterns)} in order of their exact floors"
+            + (f" (the unsearched start at floor {problem.objective_name} >= {shown(rest):.6g}: a best value below it "
+               "proves them worse)" if rest is not None else " (all)"))
+        hx, hy = brd.half_extents()
+        if brd.footprint is not None or brd.keep_outs or brd.outline_kind == "polygon":
+            fp = (f"footprints {brd.footprint[0] * 1e3:g} x {brd.footprint[1] * 1e3:g} mm taken as "
+                  f"{2 * hx * 1e3:g} x {2 * hy * 1e3:g} mm (covers every allowed orientation), " if brd.footprint
+                  else "")
+            pockets = brd.outline_kind == "polygon" and not brd.outline.is_convex
+            out.append(f"board rows: {fp}exact signed distances to the keep-outs grown by the footprint (Minkowski "
+                       "sum; non-convex shapes split into convex parts"
+                       f"{', the outline into its hull and pockets' if pockets else ''}), "
+                       f"clearance {max(brd.clearance, MIN_CLEARANCE * self.size) * 1e3:g} mm "
+                       f"(at least {MIN_CLEARANCE:g} a)")
+        return out
+
+    def bound_note(self, problem) -> str:
+        rho = self.radius / self.size  # type: ignore[attr-defined]
+        sphere = {k: t.bound(problem.n, rho, problem.units) for k, t in TERMS.items() if t.bound is not None}
+        board = self.board_bounds(problem)
+        return (f"bound: the board's own (in-plane vs out-of-plane moment arms over the outline, layout_opt.geometry."
+                f"board): {_fmt_bounds(board)}; the sphere-type bound with the bounding radius R = "
+                f"{self.radius * 1e3:.6g} mm: {_fmt_bounds(sphere)}; the result's bound is the larger of the two, "  # type: ignore[attr-defined]
+                "so a gap to it is the optimiser's (or the discrete choices'), not the flat geometry's")
+
+    def board_drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
+        brd, levels = self.features(), self.board_levels()
+        r = self.board_radius()
+        lines = []
+        for lv in levels:
+            lines.append(np.column_stack([brd.outline.polyline(), np.full(len(brd.outline.polyline()), lv.z)]))
+            for ko in brd.keep_outs:
+                if lv.face in ko.faces:
+                    q = ko.polyline()
+                    nq = np.linalg.norm(q, axis=1)
+                    rmax = math.sqrt(max(r * r - lv.z ** 2, 0.0))
+                    q = q * np.minimum(1.0, rmax / np.where(nq > 0, nq, 1.0))[:, None]  # drawn inside the radius
+                    lines.append(np.column_stack([q, np.full(len(q), lv.z)]))
+        view = None
+        if layout is not None and units is not None:
+            view = top_view(brd, levels, board_slots(brd, levels, units), layout, units)
+        x0, x1, y0, y1 = brd.outline.bbox()
+        ext = max(abs(x0), abs(x1), abs(y0), abs(y1), max(abs(lv.z) for lv in levels))
+        return MountDrawing(lines=tuple(lines), points=_no_points(), extent=ext, board=sketch(brd, levels),
+                            top_view=view)
+
+    def board_residual(self, positions):
+        p = np.asarray(positions, dtype=float)
+        brd = self.features()
+        dz = np.min(np.abs(p[:, 2:3] - np.array([lv.z for lv in self.board_levels()])[None]), axis=1)
+        out = np.maximum(brd.outline.signed_distance(p[:, :2]), 0.0)
+        return dz + out
+
+
+@dataclass(frozen=True)
+class Plane(_Boarded, Mount):
+    """The board |x| <= a, |y| <= b, z = 0 (``size`` = a [m], ``half_width`` = b [m]), or with ``board`` its
+    features (:class:`~.board.Board`: outline, keep-outs, faces, parts with discrete orientations, footprints).
+
+    One piece without ``board`` (the board coordinates p in [-1, 1]^2 are box bounds: the board's edges and
+    corners); with it one piece per (level, axis class) count pattern (:func:`~.board.board_pieces`).
     """
 
     size: float
     half_width: float | None = None
+    board: Board | None = None
     name: ClassVar[str] = "plane"
-    keys: ClassVar[tuple[str, ...]] = ("half_width",)
+    keys: ClassVar[tuple[str, ...]] = ("half_width", "board")
     phrase: ClassVar[str] = "the board of half-length a"
-    bound_meaning: ClassVar[str] = "board coordinates at +-1: units on the board's edges |x| = a, |y| = b"
+    bound_meaning: ClassVar[str] = "board coordinates at their box bounds: units on the board's edges"
 
     @classmethod
-    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None) -> Mount:
-        return cls(size=size, half_width=half_width)
+    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None, board=None,
+                    spacing=None) -> Mount:
+        return cls(size=size, half_width=half_width, board=board)
 
     @classmethod
     def examples(cls):
         a = {"size": 0.04, "half_width": 0.025, "mount": "plane"}
+        e = [tuple(map(float, v)) for v in np.eye(3)]
+        holes = (KeepOut("circle", center=(0.03, 0.015), radius=0.003, label="hole"),
+                 KeepOut("rectangle", polygon=rectangle((-0.01, 0.0), (0.012, 0.008)), faces=("top",), label="conn"))
+        ell = Polygon.of([(-0.04, -0.025), (0.04, -0.025), (0.04, 0.0), (0.0, 0.0), (0.0, 0.025), (-0.04, 0.025)])
         return (
             {**a, "n": 6, "units": "single", "axes": "free", "model": "6"},
             {**a, "n": 8, "units": "dual", "axes": "tangent", "model": "6"},
             {**a, "n": 12, "units": "triaxial", "axes": "aligned", "model": "6"},
+            {**a, "n": 6, "units": "single", "axes": "free", "model": "6",
+             "board": Board(keep_outs=holes, part_axes=((e[0],), (e[2],)), orientations=(0, 90, 180, 270),
+                            footprint=(0.004, 0.004)), "max_pieces": 3},
+            {"size": 0.04, "mount": "plane", "n": 12, "units": "triaxial", "axes": "aligned", "model": "12",
+             "board": Board(outline=ell, outline_kind="polygon", faces=("top", "bottom"), thickness=0.0016,
+                            part_axes=(tuple(e),), orientations=(0, 90), footprint=(0.003, 0.003)),
+             "max_pieces": 2},
+            {**a, "n": 8, "units": "dual", "axes": "free", "model": "6",
+             "board": Board(faces=("top", "bottom"), thickness=0.002, keep_outs=holes[:1]), "max_pieces": 2},
         )
 
+    def features(self) -> Board | None:
+        if self.board is None:
+            return None
+        if self.board.outline is not None:
+            return self.board
+        b = self.half_width or 0.0
+        return self.board.with_outline(rectangle((0.0, 0.0), (2 * self.size, 2 * max(b, 1e-300))), "rectangle")
+
     def check_fields(self, problem) -> None:
-        if not (self.half_width and self.half_width > 0):
+        if self.board is not None and self.board.outline is not None:
+            if self.half_width is not None:
+                raise MountError("half_width is not used with board.outline (the outline gives the board's extent)",
+                                 key="half_width")
+        elif not (self.half_width and self.half_width > 0):
             raise MountError("a plane board needs half_width: b [m] > 0 (|y| <= b)", key="half_width")
+        if self.board is not None:
+            self.check_board(problem)
 
     @property
     def radius(self) -> float:
-        return math.hypot(self.size, self.half_width)
+        if self.board is None:
+            return math.hypot(self.size, self.half_width)
+        return self.board_radius()
 
     @classmethod
     def packing(cls, d, n_units, *, size, radius, half_width=None):
@@ -609,30 +895,149 @@ class Plane(Mount):
         return disc_packing(d, n_units, size, half_width)
 
     def separation_infeasible(self, d, n_units):
+        if self.board is not None:
+            return _Boarded.separation_infeasible(self, d, n_units)
         return self.packing(d, n_units, size=self.size, radius=self.radius, half_width=self.half_width)
 
     def pieces(self, problem) -> tuple[SubProblem, ...]:
+        if self.board is not None:
+            return self.board_pieces(problem)
         par = PlaneParameterisation(problem.n, self.size, self.half_width, problem.units, problem.axes)
         return (SubProblem("plane", par, problem.compiled_model, -math.inf),)
 
     def piece_of_layout(self, problem, layout: Layout) -> SubProblem:
+        if self.board is not None:
+            return self.board_piece_of_layout(problem, layout)
         return problem.subproblems()[0]
 
+    def geometry_bounds(self, problem) -> dict[str, float]:
+        if self.board is None:  # the plain board: the same bound on the rectangle, z = 0, continuous axes
+            if problem.model in ("9", "11"):
+                return {}
+            return dict(_bounds_of(self._plain(), self._plain().levels(None), self.size, problem.n, problem.units,
+                                   problem.axes))
+        return self.board_bounds(problem)
+
+    def _plain(self) -> Board:
+        return Board(outline=rectangle((0.0, 0.0), (2 * self.size, 2 * self.half_width)))
+
     def notes(self, problem) -> list[str]:
-        return ["plane board: " + plane_resolution_note(problem.units, problem.axes)]
+        out = ["plane board: " + plane_resolution_note(problem.units, problem.axes)]
+        if self.board is not None:
+            out += self.board_notes(problem)
+            out.append(self.bound_note(problem))
+        elif self.half_width:
+            rho = self.radius / self.size
+            sphere = {k: t.bound(problem.n, rho, problem.units) for k, t in TERMS.items() if t.bound is not None}
+            out.append(f"bound: the board's own (in-plane vs out-of-plane moment arms, layout_opt.geometry.board): "
+                       f"{_fmt_bounds(self.geometry_bounds(problem))}; the sphere-type bound with the bounding radius "
+                       f"R = {self.radius * 1e3:.6g} mm: {_fmt_bounds(sphere)}; the result's bound is the larger of "
+                       "the two")
+        return out
 
     def to_dict(self) -> dict:
-        return {"size": self.size, "half_width": self.half_width}
+        out = {"size": self.size, "half_width": self.half_width}
+        if self.board is not None:
+            out["board"] = self.features().to_dict()
+            if self.half_width is None:
+                del out["half_width"]
+        return out
 
-    def drawing(self) -> MountDrawing:
+    def drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
+        if self.board is not None:
+            return self.board_drawing(layout, units)
         a, b = self.size, self.half_width
         rect = np.array([[-a, -b, 0], [a, -b, 0], [a, b, 0], [-a, b, 0], [-a, -b, 0]], dtype=float)
         return MountDrawing(lines=(rect,), points=_no_points(), extent=max(a, b))
 
     def residual(self, positions):
+        if self.board is not None:
+            return self.board_residual(positions)
         p = np.asarray(positions, dtype=float)
         out = np.maximum(np.abs(p[:, 0]) - self.size, 0.0)
         return np.abs(p[:, 2]) + out + np.maximum(np.abs(p[:, 1]) - self.half_width, 0.0)
+
+    def normals(self, positions):
+        return np.tile([0.0, 0.0, 1.0], (len(positions), 1))
+
+
+# -- the two-board stack -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Stack(_Boarded, Mount):
+    """Two identical parallel boards, mid-planes at z = -s/2 and +s/2 (``spacing`` s [m]), each with the features
+    of ``board`` (its ``outline`` required). Pieces: the (board, face, axis class) count patterns
+    (:func:`~.board.board_pieces`), up to the mirror z -> -z where it is a symmetry."""
+
+    size: float
+    spacing: float | None = None
+    board: Board | None = None
+    name: ClassVar[str] = "stack"
+    keys: ClassVar[tuple[str, ...]] = ("spacing", "board")
+    phrase: ClassVar[str] = "two stacked boards, a"
+    bound_meaning: ClassVar[str] = "board coordinates at their box bounds: units on the boards' edges"
+
+    @classmethod
+    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None, board=None,
+                    spacing=None) -> Mount:
+        return cls(size=size, spacing=spacing, board=board)
+
+    @classmethod
+    def examples(cls):
+        e = [tuple(map(float, v)) for v in np.eye(3)]
+        rect = Board(outline=rectangle((0.0, 0.0), (0.06, 0.04)), outline_kind="rectangle")
+        hexa = Polygon.of([(0.03 * math.cos(t), 0.03 * math.sin(t)) for t in np.linspace(0, 2 * math.pi, 7)[:-1]])
+        return (
+            {"size": 0.03, "mount": "stack", "spacing": 0.02, "n": 12, "units": "triaxial", "axes": "aligned",
+             "model": "12", "board": rect},
+            {"size": 0.03, "mount": "stack", "spacing": 0.015, "n": 6, "units": "single", "axes": "free", "model": "6",
+             "board": Board(outline=hexa, outline_kind="polygon", keep_outs=(KeepOut("circle", center=(0.0, 0.0),
+                                                                                      radius=0.004),)),
+             "max_pieces": 2},
+            {"size": 0.03, "mount": "stack", "spacing": 0.02, "n": 8, "units": "dual", "axes": "free", "model": "6",
+             "board": Board(outline=rectangle((0.0, 0.0), (0.06, 0.04)), part_axes=((e[0], e[2]),),
+                            orientations=(0, 90), footprint=(0.004, 0.005)), "max_pieces": 2},
+        )
+
+    def stack_spacing(self) -> float | None:
+        return self.spacing
+
+    def check_fields(self, problem) -> None:
+        if not (self.spacing and self.spacing > 0 and math.isfinite(self.spacing)):
+            raise MountError("a stack needs spacing: s [m] > 0 (the distance between the boards' mid-planes)",
+                             key="spacing")
+        if self.board is None or self.board.outline is None:
+            raise MountError("a stack needs board.outline (the outline of its two identical boards)",
+                             key="board.outline")
+        if self.spacing <= self.board.thickness:
+            raise MountError(f"spacing {self.spacing:g} m must exceed the board thickness {self.board.thickness:g} m",
+                             key="spacing")
+        self.check_board(problem)
+
+    @property
+    def radius(self) -> float:
+        return self.board_radius()
+
+    def pieces(self, problem) -> tuple[SubProblem, ...]:
+        return self.board_pieces(problem)
+
+    def piece_of_layout(self, problem, layout: Layout) -> SubProblem:
+        return self.board_piece_of_layout(problem, layout)
+
+    def geometry_bounds(self, problem) -> dict[str, float]:
+        return self.board_bounds(problem)
+
+    def notes(self, problem) -> list[str]:
+        return [f"stack: two identical boards, mid-planes at z = -+{self.spacing / 2 * 1e3:g} mm"] + \
+            self.board_notes(problem) + [self.bound_note(problem)]
+
+    def to_dict(self) -> dict:
+        return {"size": self.size, "spacing": self.spacing, "board": self.board.to_dict()}
+
+    def drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
+        return self.board_drawing(layout, units)
+
+    def residual(self, positions):
+        return self.board_residual(positions)
 
     def normals(self, positions):
         return np.tile([0.0, 0.0, 1.0], (len(positions), 1))
@@ -654,7 +1059,8 @@ class Cylinder(Mount):
     bound_meaning: ClassVar[str] = "axial coordinate at +-1: units on the cylinder's end rings z = +-h/2"
 
     @classmethod
-    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None) -> Mount:
+    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None, board=None,
+                    spacing=None) -> Mount:
         return cls(size=size, height=height)
 
     @classmethod
@@ -719,7 +1125,10 @@ class Sites(Mount):
     """M candidate sites, each with its allowed axis sets (``sites``: :class:`~.sites.SiteSet`).
 
     Discrete: no smooth pieces; every selection of distinct sites with one allowed axis set each is
-    evaluated (:func:`~.sites.enumerate_sites`), so the best is the global optimum over the site list.
+    evaluated (:func:`~.sites.enumerate_sites`), so the best is the global optimum over the site list; past
+    the enumeration limit a branch and bound with the convex relaxation as node bound searches the same
+    selections (:func:`~.sites.optimal_sites`) and reports its proven lower bound and gap. A site list whose
+    candidates together leave an unknown unobserved is an input error naming it.
     """
 
     size: float
@@ -731,7 +1140,8 @@ class Sites(Mount):
     enumerated: ClassVar[bool] = True
 
     @classmethod
-    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None) -> Mount:
+    def from_fields(cls, size, *, half_width=None, height=None, sites=None, symmetry=None, board=None,
+                    spacing=None) -> Mount:
         return cls(size=size, sites=sites)
 
     @classmethod
@@ -748,16 +1158,17 @@ class Sites(Mount):
         if m > self.sites.m:
             raise MountError(f"the site list has {self.sites.m} sites, it cannot hold {m} {problem.units} units "
                              f"(n = {problem.n})", key="sites")
-        total = count_selections(self.sites, m)
-        if total > MAX_SELECTIONS:
-            raise MountError(f"{total} selections of {m} of the {self.sites.m} sites are too many for exact "
-                             f"enumeration (limit {MAX_SELECTIONS})", key="sites")
         if any(len(a) != problem.unit_size for sets in self.sites.axes for a in sets):
             raise MountError(f"every allowed axis set of a site must hold {problem.unit_size} axes "
                              f"({problem.units} units)", key="sites")
         if problem.objective_terms - set(INDEX_TERMS) or problem.constraints or problem.isolable:
             raise MountError("mount: sites supports p_gdop, w_gdop and gdop objectives without index "
                              "constraints in this version", key="objective")
+        # nothing observable: the information of every candidate together already misses an unknown
+        why = unobservable(self.sites, problem.units, problem.size, problem.model, problem.objective,
+                           keep_out=problem.keep_out)
+        if why:
+            raise MountError(why, key="sites")
 
     def separation_infeasible(self, d, n_units):
         return None  # pairs of sites closer than d are never selected together (exact)
@@ -804,8 +1215,13 @@ class Sites(Mount):
         return tuple(out)
 
     def notes(self, problem) -> list[str]:
-        return ["sites: every selection of distinct sites with one allowed axis set each was evaluated "
-                "(exact enumeration): the best is the global optimum over the site list"]
+        total = count_selections(self.sites, problem.n_units)
+        if total <= MAX_SELECTIONS:
+            return ["sites: every selection of distinct sites with one allowed axis set each was evaluated "
+                    "(exact enumeration): the best is the global optimum over the site list"]
+        return [f"sites: {total} selections (distinct sites, one allowed axis set each) exceed the exact-enumeration "
+                f"limit {MAX_SELECTIONS}: branch and bound over them with the convex relaxation as node bound "
+                "(layout_opt.relax.branch_and_bound_sites); the result states its proven lower bound and gap"]
 
     def to_dict(self) -> dict:
         return {"size": self.size,
@@ -823,11 +1239,11 @@ class Sites(Mount):
 
 
 # -- the registry -----------------------------------------------------------------------------------
-MOUNTS: dict[str, type[Mount]] = {cls.name: cls for cls in (Sphere, Cube, Plane, Cylinder, Sites)}
+MOUNTS: dict[str, type[Mount]] = {cls.name: cls for cls in (Sphere, Cube, Plane, Cylinder, Sites, Stack)}
 MOUNT_NAMES: tuple[str, ...] = tuple(MOUNTS)
 MOUNT_KEYS: tuple[str, ...] = tuple(dict.fromkeys(k for cls in MOUNTS.values() for k in cls.keys))
 # every mount class, variants included (the contract tests run over these)
-MOUNT_CLASSES: tuple[type[Mount], ...] = (Sphere, SymmetricSphere, Cube, Plane, Cylinder, Sites)
+MOUNT_CLASSES: tuple[type[Mount], ...] = (Sphere, SymmetricSphere, Cube, Plane, Cylinder, Sites, Stack)
 
 
 def mount_class(name: str) -> type[Mount]:
@@ -838,13 +1254,15 @@ def mount_class(name: str) -> type[Mount]:
 
 
 def mount_from_fields(mount: str, size: float, *, half_width: float | None = None, height: float | None = None,
-                      sites: SiteSet | None = None, symmetry: str | None = None) -> Mount:
+                      sites: SiteSet | None = None, symmetry: str | None = None, board: Board | None = None,
+                      spacing: float | None = None) -> Mount:
     """The mount named ``mount`` with these parameters; ValueError for an unknown name."""
     return mount_class(mount).from_fields(size, half_width=half_width, height=height, sites=sites,
-                                          symmetry=symmetry)
+                                          symmetry=symmetry, board=board, spacing=spacing)
 
 
 def mount_of(problem) -> Mount:
     """The mount of a problem (its ``mount``, ``size``, mount keys and ``symmetry``)."""
     return mount_from_fields(problem.mount, problem.size, half_width=problem.half_width, height=problem.height,
-                             sites=problem.sites, symmetry=problem.symmetry)
+                             sites=problem.sites, symmetry=problem.symmetry, board=getattr(problem, "board", None),
+                             spacing=getattr(problem, "spacing", None))

@@ -24,7 +24,8 @@ import numpy as np
 from ..model import Layout, observation_matrix, rate_coefficients
 from .units import UNIT_SIZES
 
-__all__ = ["SiteSet", "default_site_axes", "enumerate_sites", "SitesResult", "count_selections"]
+__all__ = ["SiteSet", "default_site_axes", "enumerate_sites", "optimal_sites", "SitesResult", "count_selections",
+           "site_information", "unobservable"]
 
 MAX_SELECTIONS = 2_000_000
 
@@ -83,6 +84,10 @@ class SitesResult:
     evaluated: int
     ties: int  # selections within 1e-9 (relative) of the optimum
     time_s: float
+    proof: str = "enumeration"  # "enumeration" | "branch and bound" | "bound" (search stopped: a gap remains)
+    lower_bound: float = math.nan  # proven lower bound of the objective over the site list (traces)
+    root_bound: float | None = None  # the convex relaxation's bound before branching (traces)
+    nodes: int = 0  # relaxations solved by the branch and bound
 
 
 def _schur_traces(info: np.ndarray, p_unknowns: int) -> np.ndarray:
@@ -104,16 +109,26 @@ def _schur_traces(info: np.ndarray, p_unknowns: int) -> np.ndarray:
     return out
 
 
-def enumerate_sites(sites: SiteSet, n: int, units: str, size: float, model: str,
-                    objective: tuple[tuple[str, float], ...], *, min_separation: float | None = None,
-                    keep_out: tuple = (), max_selections: int = MAX_SELECTIONS, batch: int = 20000,
-                    name: str = "sites") -> SitesResult:
-    """The exact optimum over the site list (see the module docstring); objective sum w_k index_k^2."""
-    import time
+def site_information(sites: SiteSet, units: str, size: float, model: str, *, keep_out: tuple = ()):
+    """The candidates of a site list with their information, and which of them may be used.
 
-    t0 = time.perf_counter()
+    Returns
+    -------
+    site : (C,) int
+        Site index of every candidate (site, axis set).
+    pos : (C, 3) float
+        Candidate positions [m].
+    ax : (C, k, 3) float
+        Candidate unit axes.
+    keep : (C,) bool
+        False for candidates inside a keep-out cone and, under models 9 and 11, for candidates whose rows
+        are not exact for the model (its ignored terms must vanish).
+    rows : (C, k, p) float
+        Scaled observation rows of the model (p unknowns).
+    infos : (C, p, p) float
+        I_c = H_c^T H_c.
+    """
     k = UNIT_SIZES[units]
-    m_units = n // k
     site, pos, ax = sites.candidates()
     keep = np.ones(len(site), dtype=bool)
     for direction, beta in keep_out:
@@ -130,6 +145,70 @@ def enumerate_sites(sites: SiteSet, n: int, units: str, size: float, model: str,
         keep &= exact
     rows = observation_matrix(lay, model).reshape(len(site), k, -1)
     infos = np.einsum("cki,ckj->cij", rows, rows)
+    return site, pos, ax, keep, rows, infos
+
+
+_TARGETS = {"p_gdop": (0, 1, 2), "w_gdop": (3, 4, 5), "gdop": (0, 1, 2, 3, 4, 5)}
+
+
+def _combination(v: np.ndarray, names: list[str]) -> str:
+    """A null direction as text: ``f_y``, or ``alpha_x - 0.5 f_y`` (largest component scaled to 1)."""
+    v = v / v[int(np.argmax(np.abs(v)))]
+    parts = []
+    for c, nm in sorted(zip(v, names, strict=True), key=lambda t: -abs(t[0])):
+        if abs(c) < 1e-6:
+            continue
+        mag = "" if abs(abs(c) - 1) < 1e-9 else f"{abs(c):.3g} "
+        parts.append(("- " if c < 0 else "+ " if parts else "") + mag + nm)
+    return " ".join(parts)
+
+
+def unobservable(sites: SiteSet, units: str, size: float, model: str, objective: tuple[tuple[str, float], ...], *,
+                 keep_out: tuple = ()) -> str | None:
+    """Why no selection of the sites can have a finite objective, or None.
+
+    The information of a selection is a sum of candidate informations, so it is below (Loewner order) the
+    sum over every usable candidate, and so are the Schur complements over the nuisance block and their
+    blocks. When the block an index inverts is singular for all the candidates together, it is singular for
+    every selection: the null vectors name what no site observes.
+    """
+    from ..model import MODELS
+
+    site, pos, ax, keep, rows, infos = site_information(sites, units, size, model, keep_out=keep_out)
+    names = MODELS[model].unknowns
+    if not np.any(keep):
+        return "no candidate site is usable (keep-out cones" + (f" and model {model}'s exactness filter" if model in
+                                                                ("9", "11") else "") + " remove every one)"
+    total = infos[keep].sum(axis=0)
+    p = total.shape[0]
+    if p > 6:  # effective information of (f, alpha): the Schur complement of the nuisance block
+        s_eff = total[:6, :6] - total[:6, 6:] @ np.linalg.pinv(total[6:, 6:], hermitian=True) @ total[6:, :6]
+    else:
+        s_eff = total
+    for key, _ in objective:
+        target = list(_TARGETS[key])
+        blk = s_eff[np.ix_(target, target)]
+        ev, vec = np.linalg.eigh((blk + blk.T) / 2)
+        null = vec[:, ev <= 1e-9 * max(float(ev[-1]), 1e-300)]
+        if null.shape[1]:
+            lost = ", ".join(_combination(v, [names[i] for i in target]) for v in null.T)
+            return (f"no selection of the {sites.m} sites observes {lost} (needed by {key}): the "
+                    f"{int(np.sum(keep))} usable site/axis candidates together leave it unobserved under model "
+                    f"{model}")
+    return None
+
+
+def enumerate_sites(sites: SiteSet, n: int, units: str, size: float, model: str,
+                    objective: tuple[tuple[str, float], ...], *, min_separation: float | None = None,
+                    keep_out: tuple = (), max_selections: int = MAX_SELECTIONS, batch: int = 20000,
+                    name: str = "sites") -> SitesResult:
+    """The exact optimum over the site list (see the module docstring); objective sum w_k index_k^2."""
+    import time
+
+    t0 = time.perf_counter()
+    k = UNIT_SIZES[units]
+    m_units = n // k
+    site, pos, ax, keep, rows, infos = site_information(sites, units, size, model, keep_out=keep_out)
     p = infos.shape[1]
     weights = {"p_gdop": 0, "w_gdop": 1, "gdop": 2}
     w = np.zeros(3)
@@ -184,4 +263,74 @@ def enumerate_sites(sites: SiteSet, n: int, units: str, size: float, model: str,
                     meta={"status": "optimised", "source": "exact enumeration over the candidate sites",
                           "meta": {"sites": list(chosen)}})
     return SitesResult(selection=tuple(best_sel), sites=chosen, traces_objective=best_f, layout=layout,
-                       evaluated=evaluated, ties=ties, time_s=time.perf_counter() - t0)
+                       evaluated=evaluated, ties=ties, time_s=time.perf_counter() - t0, lower_bound=best_f)
+
+
+def _evaluator(infos: np.ndarray, objective: tuple[tuple[str, float], ...]):
+    """(B, m) candidate indices -> (B,) objective sum w_k index_k^2 (inf where singular), as enumeration computes."""
+    p = infos.shape[1]
+    w = np.zeros(3)
+    for key, val in objective:
+        w[{"p_gdop": 0, "w_gdop": 1, "gdop": 2}[key]] += val
+
+    def evaluate(sel: np.ndarray) -> np.ndarray:
+        tr = _schur_traces(infos[sel].sum(axis=1), p)
+        f = sum(tr[:, j] * w[j] for j in range(3) if w[j] > 0)
+        return np.where(np.isfinite(f), f, np.inf)
+
+    return evaluate
+
+
+def optimal_sites(sites: SiteSet, n: int, units: str, size: float, model: str,
+                  objective: tuple[tuple[str, float], ...], *, min_separation: float | None = None,
+                  keep_out: tuple = (), max_selections: int = MAX_SELECTIONS, max_nodes: int = 20000,
+                  name: str = "sites") -> SitesResult | None:
+    """The optimum over the site list: exact enumeration up to ``max_selections``, branch and bound beyond.
+
+    Past the enumeration limit :func:`layout_opt.relax.branch_and_bound_sites` searches the same selections
+    with the convex relaxation as node bound (its safe dual value: see there); exhausted, the tree proves
+    the selection optimal to 1e-9 (relative), ``proof = "branch and bound"``; stopped by ``max_nodes``,
+    ``proof = "bound"`` and ``lower_bound`` is the smallest bound of the open nodes. None when no selection
+    has a finite objective.
+    """
+    import time
+
+    k = UNIT_SIZES[units]
+    m_units = n // k
+    if count_selections(sites, m_units) <= max_selections:
+        try:
+            return enumerate_sites(sites, n, units, size, model, objective, min_separation=min_separation,
+                                   keep_out=keep_out, max_selections=max_selections, name=name)
+        except ValueError as exc:
+            if "no selection" in str(exc):
+                return None
+            raise
+    from ..relax import branch_and_bound_sites
+
+    t0 = time.perf_counter()
+    site, pos, ax, keep, rows, infos = site_information(sites, units, size, model, keep_out=keep_out)
+    usable = np.flatnonzero(keep)
+    p = infos.shape[1]
+    nuis = tuple(range(6, p))
+    terms = tuple((float(wt), tuple(_TARGETS[key]) + nuis, len(_TARGETS[key])) for key, wt in objective)
+    conflicts = None
+    if min_separation is not None:
+        pts = np.array(sites.points, dtype=float)
+        conflicts = np.linalg.norm(pts[:, None] - pts[None], axis=2) < min_separation - 1e-12
+        np.fill_diagonal(conflicts, False)
+    evaluate = _evaluator(infos[usable], objective)
+    res = branch_and_bound_sites(rows[usable], site[usable], sites.m, m_units, terms, evaluate,
+                                 conflicts=conflicts, max_nodes=max_nodes)
+    if res.selection is None:
+        return None
+    sel = [int(usable[c]) for c in res.selection]
+    order = np.argsort([site[c] for c in sel], kind="stable")  # units in site order, as enumeration writes them
+    sel = [sel[i] for i in order]
+    chosen = tuple(int(site[c]) for c in sel)
+    proof = "branch and bound" if res.proven else "bound"
+    layout = Layout(name=name, size=size, positions=np.repeat(pos[sel], k, axis=0), axes=ax[sel].reshape(-1, 3),
+                    meta={"status": "optimised", "source": f"{proof} over the candidate sites (convex relaxation "
+                          "as node bound)", "meta": {"sites": list(chosen)}})
+    return SitesResult(selection=tuple(sel), sites=chosen, traces_objective=res.value, layout=layout,
+                       evaluated=res.evaluated, ties=0, time_s=time.perf_counter() - t0, proof=proof,
+                       lower_bound=res.lower_bound, root_bound=res.root_bound, nodes=res.nodes)

@@ -153,36 +153,81 @@ def _facts(problem: DesignProblem, layout: Layout | None, **extra) -> dict:
 
 def _optimize_sites(problem: DesignProblem, solver: str, opts: dict, seed: int, starts: int, workers: int,
                     t0: float) -> OptimizeResult:
-    """Exact enumeration over the site list (deterministic: one record, whatever the starts)."""
-    from ..geometry.sites import enumerate_sites
+    """The optimum over the site list (deterministic: one record, whatever the starts): exact enumeration up
+    to the enumeration limit, branch and bound with the convex relaxation as node bound beyond it
+    (:func:`layout_opt.geometry.sites.optimal_sites`)."""
+    from ..geometry.sites import count_selections, optimal_sites
     from ..model import evaluate_model
 
-    res = enumerate_sites(problem.sites, problem.n, problem.units, problem.size, problem.model, problem.objective,
-                          min_separation=problem.min_separation, keep_out=problem.keep_out,
-                          name=problem.name)
+    res = optimal_sites(problem.sites, problem.n, problem.units, problem.size, problem.model, problem.objective,
+                        min_separation=problem.min_separation, keep_out=problem.keep_out, name=problem.name)
+    bound = problem.bound()
+    bound = bound if math.isfinite(bound) else None
+    notes = list(problem.notes)
+    total = count_selections(problem.sites, problem.n_units)
+    if res is None:  # every selection is singular or breaks min_separation: a result without a best layout
+        inf = math.inf
+        start = StartResult(
+            index=0, seed=int(seed), status="infeasible",
+            message=f"none of the {total} selections of the site list has a finite objective under the "
+                    "constraints (min_separation, keep-out cones, model exactness)",
+            objective=inf, indices={"p_gdop": inf, "w_gdop": inf, "gdop": inf}, piece="none", theta=(),
+            grad_norm=inf, max_violation=inf, pieces_solved=0, pieces_pruned=0, iterations=0, evaluations=0,
+            time_s=time.perf_counter() - t0,
+        )
+        return OptimizeResult(
+            problem=problem, solver="enumeration", options=opts, seed=int(seed), n_starts=int(starts),
+            starts=(start,), best=None, best_layout=None, bound=bound, certified=False, gap=None, partial=False,
+            workers=int(workers), time_s=time.perf_counter() - t0, versions=solver_versions(), notes=tuple(notes),
+            facts=_facts(problem, None, exact=False, selections_total=total),
+        )
     rep = evaluate_model(res.layout, problem.model)
     ind = {"p_gdop": rep.indices.p_gdop, "w_gdop": rep.indices.w_gdop, "gdop": rep.indices.gdop}
     value = problem.value_of(ind)
     status = "converged" if math.isfinite(value) else "infeasible"
+    single = len(problem.objective) == 1 and problem.objective[0][1] == 1.0
+
+    def reported(traces: float) -> float:  # traces (sum w index^2) in the reported unit (the index itself)
+        return math.sqrt(max(traces, 0.0)) if single else traces
+
+    extra: dict = {"exact": res.proof != "bound", "proof": res.proof, "selections_total": total,
+                   "selections_evaluated": res.evaluated, "optimal_ties": res.ties}
+    if res.proof == "enumeration":
+        message = f"exact enumeration of {res.evaluated} selections ({res.ties} within 1e-9 of the optimum)"
+        method = "enumeration"
+    else:
+        lower = reported(res.lower_bound)
+        extra.update(site_list_lower_bound=lower, site_list_gap=value - lower,
+                     relaxation_root_bound=reported(res.root_bound), relaxation_nodes=res.nodes)
+        method = "branch-and-bound"
+        message = (f"branch and bound over {total} selections: {res.nodes} relaxations solved, "
+                   f"{res.evaluated} selections evaluated; "
+                   + ("optimal over the site list (tree exhausted, 1e-9 relative)" if res.proof == "branch and bound"
+                      else f"stopped at the node limit: lower bound {lower:.9g}, gap {value - lower:.3g}"))
+        notes.append(
+            f"sites: {total} selections exceed the exact-enumeration limit; branch and bound with the convex "
+            f"relaxation as node bound: root relaxation bound {reported(res.root_bound):.9g} (gap "
+            f"{value - reported(res.root_bound):.3g} to the selection), "
+            + (f"closed by branching: the selection is optimal over the site list to 1e-9 relative, proven lower "
+               f"bound {lower:.9g}" if res.proof == "branch and bound"
+               else f"not closed within the node limit: proven lower bound {lower:.9g}, gap {value - lower:.3g}")
+            + "; each bound is the Frank-Wolfe dual value of the relaxation at the solver's weights, from closed "
+            "formulas, lowered by a floating-point error margin (it holds whatever the solver's tolerance)")
     start = StartResult(
-        index=0, seed=int(seed), status=status,
-        message=f"exact enumeration of {res.evaluated} selections ({res.ties} within 1e-9 of the optimum)",
+        index=0, seed=int(seed), status=status, message=message,
         objective=value, indices=ind, piece="sites " + " ".join(str(s) for s in res.sites),
         theta=tuple(float(c) for c in res.selection), grad_norm=0.0, max_violation=0.0, pieces_solved=1,
         pieces_pruned=0, iterations=0, evaluations=res.evaluated, time_s=res.time_s,
     )
-    bound = problem.bound()
-    bound = bound if math.isfinite(bound) else None
     gap = None if bound is None else value - bound
-    notes = list(problem.notes)
     if problem.model == "9" and not rep.valid:  # pragma: no cover - candidates are filtered in the problem
         notes.append(f"the selected sites are not model-9 exact: {rep.reason}")
     return OptimizeResult(
-        problem=problem, solver="enumeration", options=opts, seed=int(seed), n_starts=int(starts),
+        problem=problem, solver=method, options=opts, seed=int(seed), n_starts=int(starts),
         starts=(start,), best=start, best_layout=res.layout, bound=bound,
         certified=bool(gap is not None and gap <= problem.certify_tol), gap=gap, partial=False,
         workers=int(workers), time_s=time.perf_counter() - t0, versions=solver_versions(), notes=tuple(notes),
-        facts=_facts(problem, res.layout, exact=True, selections_evaluated=res.evaluated, optimal_ties=res.ties),
+        facts=_facts(problem, res.layout, **extra),
     )
 
 
