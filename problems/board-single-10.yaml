@@ -27,6 +27,7 @@ board:
   footprint: [0.005, 0.005]
   clearance: 0.0005
 max_pieces: 10
+# Regenerate: layout-opt optimize problems/board-single-10.yaml (the default solver, IPOPT)
 solver: {name: ipopt, starts: 6, seed: 0}
 sensitivity:                 # `layout-opt sensitivity LAYOUT --problem THIS`: placement and alignment errors
   model: "6"

@@ -27,4 +27,5 @@ sites:
   - {point: [0.0, -0.02, 0.0]}
   - {point: [0.0, 0.0, 0.015]}
   - {point: [0.0, 0.0, -0.015]}
+# Regenerate: layout-opt optimize problems/sites-housing-14.yaml (the solver section is not used: discrete)
 solver: {name: ipopt, starts: 1, seed: 0}

@@ -126,10 +126,7 @@ class Polygon:
         if any(len(p) != 2 or not all(math.isfinite(v) for v in p) for p in pts):
             raise ValueError("every polygon vertex must be two finite numbers [x, y]")
         arr = np.array(pts)
-        area2 = float(np.sum(arr[:, 0] * np.roll(arr[:, 1], -1) - np.roll(arr[:, 0], -1) * arr[:, 1]))
         scale = float(np.max(np.abs(arr))) or 1.0
-        if abs(area2) <= 1e-12 * scale * scale:
-            raise ValueError("the polygon has zero area")
         k = len(pts)
         for i in range(k):
             if np.linalg.norm(arr[i] - arr[(i + 1) % k]) <= 1e-12 * scale:
@@ -140,6 +137,9 @@ class Polygon:
                     continue
                 if _segments_cross(arr[i], arr[(i + 1) % k], arr[j], arr[(j + 1) % k]):
                     raise ValueError(f"the polygon's edges {i} and {j} cross (it must be simple)")
+        area2 = float(np.sum(arr[:, 0] * np.roll(arr[:, 1], -1) - np.roll(arr[:, 0], -1) * arr[:, 1]))
+        if abs(area2) <= 1e-12 * scale * scale:
+            raise ValueError("the polygon has zero area")
         if area2 < 0:
             pts = pts[::-1]
         return cls(tuple(pts))
@@ -236,7 +236,9 @@ class Polygon:
                     continue  # reflex or flat: not an ear
                 tri = Polygon((tuple(a[i0]), tuple(a[i1]), tuple(a[i2])))
                 others = [v for v in verts if v not in (i0, i1, i2)]
-                if others and np.any(tri.contains(a[others]) & (tri.boundary_distance(a[others]) > 1e-15)):
+                # no other vertex in the closed triangle (one on its diagonal would make the cut touch the boundary)
+                scale = float(np.max(np.abs(a))) or 1.0
+                if others and np.any(tri.contains(a[others], tol=1e-12 * scale)):
                     continue
                 tris.append([i0, i1, i2])
                 verts.pop(i)
@@ -904,42 +906,55 @@ def continuous_bound(n: int, ext: _Extents, h: float, *, tangent: bool = False) 
     return out
 
 
-def _simplex_min(f, n: float, *, grid: int = 48, rounds: int = 6) -> float:
-    """A proven lower bound of min f(alpha, beta, n - alpha - beta) over alpha, beta > 0, alpha + beta < n for f
-    decreasing in each argument: cells [a, a + da] x [b, b + db] are bounded by f(a + da, b + db, n - a - b);
-    cells whose bound is below the best sampled value are split, ``rounds`` times."""
-    cells = [(i * n / grid, j * n / grid, n / grid) for i in range(grid) for j in range(grid) if (i + j) < grid]
-    best_up = math.inf
-    lower = math.inf
-    for r in range(rounds + 1):
-        a = np.array([c[0] for c in cells])
-        b = np.array([c[1] for c in cells])
-        d = np.array([c[2] for c in cells])
-        ga_hi = n - a - b
-        lb = np.asarray(f(a + d, b + d, ga_hi), dtype=float)
-        # sampled values at cell centres (feasible points): an upper value of the minimum
+def _simplex_min(f, n: float, *, grid: int = 32, batch: int = 1024, rounds: int = 40, rtol: float = 1e-6) -> float:
+    """A proven lower bound of min f(alpha, beta, n - alpha - beta) over alpha, beta > 0, alpha + beta < n, for f
+    decreasing in each argument (vectorised in numpy).
+
+    A cell [a, a + d] x [b, b + d] is bounded below by f(a + d, b + d, n - a - b) (every point of the cell has
+    smaller or equal arguments); the cells with the lowest bounds are split in four, ``batch`` at a time, until
+    the lowest bound is within ``rtol`` of the best value sampled at cell centres or ``rounds`` are done. The
+    minimum over the remaining cells' bounds is returned (lowered by 1e-12 relative for round-off).
+    """
+    d0 = n / grid
+    ii, jj = np.meshgrid(np.arange(grid), np.arange(grid), indexing="ij")
+    ok = (ii + jj) < grid
+    a, b = ii[ok] * d0, jj[ok] * d0
+    d = np.full(a.shape, d0)
+
+    def bound(a, b, d):
+        return np.asarray(f(a + d, b + d, n - a - b), dtype=float)
+
+    def sample(a, b, d):
         ac, bc = a + d / 2, b + d / 2
         gc = n - ac - bc
-        ok = gc > 0
-        if np.any(ok):
-            best_up = min(best_up, float(np.nanmin(np.asarray(f(ac[ok], bc[ok], gc[ok]), dtype=float))))
-        if r == rounds:
-            lower = float(np.min(lb))
+        with np.errstate(invalid="ignore"):
+            v = np.asarray(f(ac, bc, np.where(gc > 0, gc, np.nan)), dtype=float)
+        return float(np.nanmin(v)) if np.any(np.isfinite(v)) else math.inf
+
+    lb = bound(a, b, d)
+    best = sample(a, b, d)
+    for _ in range(rounds):
+        low = float(np.min(lb))
+        if best - low <= rtol * abs(best):
             break
-        keep = lb <= best_up
-        lower_done = float(np.min(lb[~keep])) if np.any(~keep) else math.inf
-        new = []
-        for ai, bi, di in zip(a[keep], b[keep], d[keep], strict=True):
-            h2 = di / 2
-            for da, db in ((0, 0), (h2, 0), (0, h2), (h2, h2)):
-                if ai + da + bi + db < n:
-                    new.append((ai + da, bi + db, h2))
-        cells = new
-        if not cells:
-            lower = lower_done
-            break
-        lower = min(lower, lower_done)
-    return max(0.0, min(lower, best_up) * (1 - 1e-12))
+        k = min(batch, len(lb))
+        pick = np.argpartition(lb, k - 1)[:k]
+        rest = np.ones(len(lb), dtype=bool)
+        rest[pick] = False
+        h = d[pick] / 2
+        na = np.concatenate([a[pick], a[pick] + h, a[pick], a[pick] + h])
+        nb = np.concatenate([b[pick], b[pick], b[pick] + h, b[pick] + h])
+        nd = np.concatenate([h, h, h, h])
+        keep = na + nb < n
+        na, nb, nd = na[keep], nb[keep], nd[keep]
+        nlb = bound(na, nb, nd)
+        best = min(best, sample(na, nb, nd))
+        # cells whose bound exceeds a sampled value cannot hold the minimiser: dropped
+        a, b, d = np.concatenate([a[rest], na]), np.concatenate([b[rest], nb]), np.concatenate([d[rest], nd])
+        lb = np.concatenate([lb[rest], nlb])
+        live = lb <= best
+        a, b, d, lb = a[live], b[live], d[live], lb[live]
+    return max(0.0, min(float(np.min(lb)), best) * (1 - 1e-12))
 
 
 @dataclass(frozen=True)

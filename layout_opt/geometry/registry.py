@@ -656,13 +656,13 @@ class _Boarded:
                                      key=f"board.part_axes[{i}]")
             classes = [c for lv in self.board_levels() for c in brd.classes(lv, problem.units)]
             if problem.axes == "tangent" and any(abs(u[2]) > 1e-12 for c in classes for u in c.axes):
-                raise MountError("axes: tangent needs every part axis in the board plane in every orientation "
+                raise MountError("tangent axes need every part axis in the board plane in every orientation "
                                  "(a part axis has a z component); use axes: free", key="axes")
             if problem.axes == "aligned" and not all(
                     np.allclose(np.sort(np.abs(np.asarray(c.axes)), axis=0)[::-1].sum(axis=0), 1.0)
                     and np.allclose(np.abs(np.asarray(c.axes)) @ np.abs(np.asarray(c.axes)).T, np.eye(3))
                     for c in classes):
-                raise MountError("axes: aligned needs the part's axes along the board's axes in every orientation "
+                raise MountError("aligned axes need the part's axes along the board's axes in every orientation "
                                  "(turns in 90-degree steps of a body-aligned triad); use axes: free", key="axes")
         if brd.footprint is not None:
             w, ell = brd.footprint
@@ -809,8 +809,8 @@ class _Boarded:
             view = top_view(brd, levels, board_slots(brd, levels, units), layout, units)
         x0, x1, y0, y1 = brd.outline.bbox()
         ext = max(abs(x0), abs(x1), abs(y0), abs(y1), max(abs(lv.z) for lv in levels))
-        return MountDrawing(lines=tuple(lines), points=_no_points(), extent=ext, board=sketch(brd, levels),
-                            top_view=view)
+        return MountDrawing(lines=tuple(lines), points=_no_points(), extent=ext,
+                            board=view.sketch if view is not None else sketch(brd, levels), top_view=view)
 
     def board_residual(self, positions):
         p = np.asarray(positions, dtype=float)
