@@ -308,13 +308,14 @@ def test_board_keys_belong_to_plane_and_stack():
 
 
 # -- the worked example end to end ----------------------------------------------------------------------------
-def _worked_example(tmp_path, capsys, *, pieces: int | None):
+def _worked_example(tmp_path, capsys, *, pieces: int | None, starts: int | None):
     src = EXAMPLE
     if pieces is not None:  # the fast run: the same board, its first pieces only
         src = tmp_path / "board.yaml"
         src.write_text(EXAMPLE.read_text().replace("max_pieces: 10", f"max_pieces: {pieces}"))
     out = tmp_path / "res"
-    assert main(["optimize", str(src), "--out", str(out), "--starts", "2", "--quiet"]) == 0
+    more = ["--starts", str(starts)] if starts else []
+    assert main(["optimize", str(src), "--out", str(out), "--quiet", *more]) == 0
     res = json.loads((out / "result.json").read_text())
     assert res["solver"]["name"] == "ipopt" and res["best"]["status"] == "converged"
     # (until the feasibility rule of issue 12 item 1 lands, some IPOPT starts end 'infeasible' by ~1e-8: IPOPT's
@@ -337,14 +338,14 @@ def _worked_example(tmp_path, capsys, *, pieces: int | None):
 
 
 def test_worked_example_converges_with_ipopt_and_every_command_reads_its_layout(tmp_path, capsys):
-    _worked_example(tmp_path, capsys, pieces=2)
+    _worked_example(tmp_path, capsys, pieces=2, starts=2)
 
 
 @pytest.mark.slow
 def test_worked_example_regenerates_its_committed_result(tmp_path, capsys):
-    res = _worked_example(tmp_path, capsys, pieces=None)
+    res = _worked_example(tmp_path, capsys, pieces=None, starts=None)
     committed = json.loads((ROOT / "results/board-single-10/result.json").read_text())
-    assert res["best"]["objective"] <= committed["best"]["objective"] * (1 + 1e-6)  # one start of the six
+    assert res["best"]["objective"] == pytest.approx(committed["best"]["objective"], rel=1e-6)
 
 
 @pytest.mark.slow
@@ -357,8 +358,10 @@ def test_triad_boards_regenerate_and_verify_stationary(name, tmp_path, capsys):
     res = json.loads((out / "result.json").read_text())
     committed = json.loads((ROOT / "results" / name / "result.json").read_text())
     assert res["best"]["objective"] == pytest.approx(committed["best"]["objective"], rel=1e-6)
-    capsys.readouterr()
-    for lay in (out / "layout.yaml", ROOT / "results" / name / "layout.yaml"):
+    np.testing.assert_allclose(load_layout(out / "layout.yaml").positions,
+                               load_layout(ROOT / "results" / name / "layout.yaml").positions, atol=1e-9)
+    for lay in (ROOT / "results" / name / "layout.yaml",):
+        capsys.readouterr()
         assert main(["verify", str(lay), "--problem", str(path), "--json"]) == 0
         v = json.loads(capsys.readouterr().out)
         assert v["stationary"] and v["feasible"], v["checks"]

@@ -30,10 +30,11 @@ of them are searched and the notes say which floor the rest start at.
 Constraint rows c(X) <= 0 (X = r / a, one function of the layout, the same for every piece; a unit's level is
 read from its height, so rows of a face-specific keep-out are -1 on the other faces):
 
-* **outline keep-in**: a rectangle outline is the box bound of the centres (exact: the footprint touches the
-  edge at the bound); a convex polygon gives one linear row per edge, n.q + h(n) - b <= 0 with h(n) the
-  footprint's support; a non-convex outline is its convex hull (keep-in rows) minus its pockets, which are
-  keep-outs (exact decomposition, no approximation).
+* **outline keep-in**: the centres stay in the outline's bounding box shrunk by the footprint (box bounds: for a
+  rectangle outline that is all, exact: the footprint touches the edge at the bound); a convex polygon adds one
+  linear row per edge not on that box, n.q + h(n) - b <= 0 with h(n) the footprint's support; a non-convex
+  outline is its convex hull (keep-in rows) minus its pockets, which are keep-outs (exact decomposition, no
+  approximation).
 * **keep-outs**: clearance - sd(q) <= 0 with sd the exact signed distance to the keep-out grown by the
   footprint (Minkowski sum; a convex polygon stays a polygon, a circle against a rectangular footprint is the
   distance from the circle's centre to the footprint minus the radius). For a convex polygon, sd is max_i
