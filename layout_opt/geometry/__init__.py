@@ -3,7 +3,8 @@
 :mod:`.base` declares the parameterisation interface and the smooth piece; :mod:`.registry` holds one class
 per mount (its checks, pieces, layout -> piece map, bounding radius, box bounds, notes, dictionary form and
 drawing); the parameterisations live in :mod:`.sphere`, :mod:`.mounts`, :mod:`.faces`, :mod:`.model9` and
-:mod:`.orbits`.
+:mod:`.orbits` and, for boards (outline, keep-outs, faces, parts with discrete orientations, footprints, the
+two-board stack), :mod:`.board`.
 """
 
 from .base import MountError, Parameterisation, SubProblem
