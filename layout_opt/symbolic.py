@@ -147,6 +147,8 @@ class ConstraintRow:
             return f"{self.label}: {d - achieved:.3g} m too close"
         if self.kind == "keep_out":
             return f"{self.label}: r.n - cos(beta)|r| = {c * self.data[0]:.3g} m"
+        if self.kind == "board":
+            return f"{self.label}: {c * self.data[0]:.3g} m too far in"
         if self.kind == "isolability":
             lo = float(self.data[0])
             cos2 = min(max(_m.cos(_m.radians(lo)) ** 2 + c, 0.0), 1.0)
