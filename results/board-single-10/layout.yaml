@@ -36,6 +36,7 @@ meta:
     - level: top
       part: 1
       orientation_deg: 0.0
+design_model: '6'
 accelerometers:
 - {name: A1, position: [-0.0124481429927544, 0.0225, 0.0008], axis: [1.0, 0.0, 0.0]}
 - {name: A2, position: [0.0196919302697131, -0.0225, 0.0008], axis: [1.0, 0.0, 0.0]}

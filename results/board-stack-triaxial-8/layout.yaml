@@ -39,6 +39,7 @@ meta:
     - level: upper top
       part: 0
       orientation_deg: 0.0
+design_model: '6'
 accelerometers:
 - {name: A1, position: [-0.0285, 0.0185, -0.0092], axis: [1.0, 0.0, 0.0]}
 - {name: A2, position: [-0.0285, 0.0185, -0.0092], axis: [0.0, 1.0, 0.0]}

@@ -135,6 +135,7 @@ meta:
     - level: top
       part: 0
       orientation_deg: 0.0
+design_model: '6'
 accelerometers:
 - {name: A1, position: [0.0247980410331881, 0.02, 0.0008], axis: [1.0, 0.0, 0.0]}
 - {name: A2, position: [0.0247980410331881, 0.02, 0.0008], axis: [0.0, 1.0, 0.0]}

@@ -4,6 +4,7 @@ status: optimised
 size: 0.03
 meta:
   sites: [0, 1, 2, 3, 4, 5, 6, 7, 10, 11]
+design_model: '6'
 accelerometers:
 - {name: A1, position: [0.03, 0.02, 0.015], axis: [0.0, 1.0, 0.0]}
 - {name: A2, position: [0.03, 0.02, -0.015], axis: [0.0, 0.0, 1.0]}
