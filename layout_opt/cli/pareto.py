@@ -1,20 +1,7 @@
 """``layout-opt pareto PROBLEM.yaml [--out DIR]``: a Pareto front of two objectives.
 
-The problem YAML carries a ``pareto:`` section (schema and loader: :mod:`layout_opt.config.pareto`;
-the front's data: :mod:`layout_opt.studies.pareto_front`; this module traces, writes and prints)::
-
-    pareto:
-      objectives: [gdop, sensitivity]   # minimise both: the first subject to sweeps of bounds on the second
-                                        # (a third term: a grid of bounds on the second and third)
-      points: 15                        # epsilon points including the two anchors
-      starts: 2                         # random starts per point besides the warm start
-      weighted: 0                       # weighted-sum seeding points
-      seed: 0
-      values: [6, 7, 8]                 # for a sweep objective (n or size) instead of an epsilon sweep
-      noise_sigma: 0.01                 # [m/s^2], the size sweep's accelerometer noise
-      spacing: linear                   # linear | log: spacing of the epsilon bounds
-      reference_starts: false           # true: the references (where on the mount) are extra starts
-      refine: 0                         # extra points bisecting the steepest gap of the front
+The problem YAML carries a ``pareto:`` section (its keys, schema and loader: :mod:`layout_opt.config.pareto`;
+the front's data: :mod:`layout_opt.studies.pareto_front`; this module traces, writes and prints).
 
 Writes DIR/front.csv (one row per non-dominated point: the objectives named as in the YAML, the other
 indices, solver status, the layout file), DIR/front.json (also the dominated points and the reference
