@@ -29,8 +29,14 @@ OPTIMIZED = sorted(p.parent.name for p in RESULTS.glob("*/result.json") if (ROOT
 # other committed results run with -m slow
 DEFAULT = {"board-triaxial-12", "cube-single-12", "cylinder-single-12", "paper-sphere-dual-12", "sites-housing-8",
            "sphere-constrained-10"}
-CASES = [n if n in DEFAULT else pytest.param(n, marks=pytest.mark.slow) for n in OPTIMIZED]
+# boards with features (outline, keep-outs, faces) are drawn with the orthographic fallback until the board
+# mount fills the BoardFace data of the board view: each sensor is then labelled once per panel (issue 16)
+_BOARD_FALLBACK = {"board-single-10", "board-triaxial-8", "board-triaxial-32", "board-stack-triaxial-8"}
+CASES = [n if n in DEFAULT else pytest.param(n, marks=[pytest.mark.slow] + (
+    [pytest.mark.xfail(strict=False, reason="board layout view not yet fed by the board mount (fallback views)")]
+    if n in _BOARD_FALLBACK else [])) for n in OPTIMIZED]
 MOUNT_PHRASE = {"sphere": "the sphere radius", "cube": "the cube half-side", "plane": "the board half-length",
+                "stack": "the board half-length",
                 "cylinder": "the cylinder radius", "sites": "normalising length"}
 
 

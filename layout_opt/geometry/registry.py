@@ -27,6 +27,7 @@ here, registered in :data:`MOUNTS`, with its :meth:`Mount.examples`; the contrac
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass
@@ -1025,8 +1026,9 @@ class Plane(_Boarded, Mount):
         return out
 
     def drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
-        if self.board is not None:
-            return self.board_drawing(layout, units)
+        if self.board is not None:  # the board's sketch; drawn with the orthographic fallback views for now
+            return dataclasses.replace(self.board_drawing(layout, units), view="", normalisation=(
+                f"a = {_mm(self.size)}: the board half-length (bounding radius {_mm(self.radius)})"))
         a, b = self.size, self.half_width
         rect = np.array([[-a, -b, 0], [a, -b, 0], [a, b, 0], [-a, b, 0], [-a, -b, 0]], dtype=float)
         face = BoardFace(name="board z = 0, seen from +z", origin=np.zeros(3), e1=np.array([1.0, 0.0, 0.0]),
@@ -1119,7 +1121,9 @@ class Stack(_Boarded, Mount):
         return {"size": self.size, "spacing": self.spacing, "board": self.board.to_dict()}
 
     def drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
-        return self.board_drawing(layout, units)
+        return dataclasses.replace(self.board_drawing(layout, units), view="", normalisation=(
+            f"a = {_mm(self.size)}: the board half-length (two boards {self.spacing * 1e3:g} mm apart; bounding "
+            f"radius {_mm(self.radius)})"))
 
     def residual(self, positions):
         return self.board_residual(positions)
