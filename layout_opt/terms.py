@@ -10,7 +10,8 @@ entry of :data:`TERMS` states, once:
   smoothed term, the exact value: e.g. the true maximum, not the log-sum-exp surrogate);
 * ``bound(n, rho, units)``: a closed-form lower bound of the reported term for N sensing axes with
   every |r_i| <= rho a (None where no closed form is known: such a term is never certified);
-* its unit, label, description, the models it is defined for, and what else it needs.
+* its unit, label, description, the models it is defined for, what else it needs, and what its bound is
+  (``bound_kind``, the name a figure's legend gives it).
 
 The problem-file vocabulary (``objective``, ``constraints[].index``), the pareto objectives and the
 reports are derived from this table: adding a term is one entry here plus its contract test
@@ -76,6 +77,7 @@ class Term:
     needs_redundancy: bool = False
     needs_crb: bool = False
     index: bool = False  # one of the three GDOP indices (compiled together from the Schur complement)
+    bound_kind: str = "closed-form bound"  # what ``bound`` is, as a figure's legend names it
 
     def unavailable(self, ctx: TermContext) -> str | None:
         """Why the term cannot be used in ``ctx`` (None when it can)."""

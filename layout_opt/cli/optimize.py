@@ -126,7 +126,8 @@ def _write(out: Path, result, data: dict, *, force: bool = False) -> None:
             title = (f"{result.problem.name}: {how}, "
                      f"{result.problem.objective_name} = {result.best.objective:.6f} (model {result.problem.model})")
             save_figure(layout_figure(result.best_layout, title=title, mount=result.problem.mounting,
-                                      min_separation=result.problem.min_separation, keep_out=result.problem.keep_out),
+                                      min_separation=result.problem.min_separation, keep_out=result.problem.keep_out,
+                                      units=result.problem.units),
                         tmp / "layout.png")
         save_figure(starts_figure(result), tmp / "starts.png")
 

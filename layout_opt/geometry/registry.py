@@ -70,7 +70,7 @@ from .sites import MAX_SELECTIONS, SiteSet, count_selections, unobservable
 from .units import UNIT_SIZES
 
 __all__ = ["Mount", "Sphere", "SymmetricSphere", "Cube", "Plane", "Cylinder", "Sites", "Stack", "MountDrawing",
-           "BoardFace", "BoardFeature", "MOUNTS",
+           "BoardFace", "BoardFeature", "BoardChip", "MOUNTS",
            "MOUNT_NAMES", "MOUNT_KEYS", "MOUNT_CLASSES", "mount_class", "mount_of", "mount_from_fields",
            "plane_resolution_note"]
 
@@ -82,14 +82,45 @@ class BoardFeature:
     ----------
     kind : {"keep_out", "hole"}
     polygon : ndarray
-        (k, 2) [m] vertices in the face's (e1, e2) coordinates (closed implicitly); a circle is a polygon.
+        (k, 2) [m] vertices in the face's (e1, e2) coordinates (closed implicitly); a circle is a polygon too.
     label : str
         What the drawing writes beside it (e.g. "M3", "connector"); may be empty.
+    shape : {"polygon", "rectangle", "circle"}
+        The shape the problem file gave (a circle is drawn as a circle of ``circle``).
+    circle : (float, float, float) or None
+        (centre e1, centre e2, radius) [m] of a circular feature.
     """
 
     kind: str
     polygon: np.ndarray
     label: str = ""
+    shape: str = "polygon"
+    circle: tuple[float, float, float] | None = None
+
+
+@dataclass(frozen=True)
+class BoardChip:
+    """One part (chip) on a board face, in the face's own coordinates.
+
+    Attributes
+    ----------
+    sensors : tuple of int
+        Indices into the layout of the sensors of this part (one unit).
+    centre : ndarray
+        (2,) [m] the part's centre in the face's (e1, e2) coordinates.
+    outline : ndarray
+        (k, 2) [m] the part's footprint, turned by its orientation, in the face's coordinates (closed implicitly).
+    part : int or None
+        Index of the part's axis set in ``board.part_axes`` (None: continuous axes).
+    orientation_deg : float
+        The part's turn about its own normal [deg].
+    """
+
+    sensors: tuple[int, ...]
+    centre: np.ndarray
+    outline: np.ndarray
+    part: int | None = None
+    orientation_deg: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -103,13 +134,18 @@ class BoardFace:
     origin : ndarray
         (3,) [m] a point of the face's plane (its (0, 0)).
     e1, e2 : ndarray
-        (3,) unit in-plane directions drawn rightwards and upwards; e1 x e2 is the face's outward normal.
+        (3,) unit in-plane directions drawn rightwards and upwards; e1 x e2 is the face's outward normal (a
+        face seen from below has e2 = -y: the drawing is mirrored, y pointing down).
     outline : ndarray
         (k, 2) [m] the board outline in (e1, e2) coordinates.
     features : tuple of BoardFeature
         Keep-outs and holes of this face.
     footprint : (float, float) or None
-        Chip body (length along the part's first axis, width) [m], drawn at every part of the face.
+        Nominal chip body (w, l) [m] of the face's parts (the legend states it; ``chips`` are drawn).
+    chips : tuple of BoardChip
+        The parts of a layout on this face (empty without a layout or without footprints).
+    board : int
+        Which board the face belongs to (0, or 0 / 1 for the lower / upper board of a stack).
     """
 
     name: str
@@ -119,11 +155,18 @@ class BoardFace:
     outline: np.ndarray
     features: tuple[BoardFeature, ...] = ()
     footprint: tuple[float, float] | None = None
+    chips: tuple[BoardChip, ...] = ()
+    board: int = 0
 
     def plane_distance(self, positions: np.ndarray) -> np.ndarray:
         """|n . (r - origin)| [m] of points (N, 3) [m] from the face's plane."""
         n = np.cross(self.e1, self.e2)
         return np.abs((np.asarray(positions, dtype=float) - self.origin) @ n)
+
+    def coordinates(self, points: np.ndarray) -> np.ndarray:
+        """(M, 2) [m] face coordinates (e1, e2) of points (M, 3) [m] of the board frame."""
+        rel = np.asarray(points, dtype=float).reshape(-1, 3) - self.origin
+        return np.column_stack([rel @ self.e1, rel @ self.e2])
 
 
 @dataclass(frozen=True)
@@ -147,9 +190,11 @@ class MountDrawing:
     centre : tuple of float
         (3,) [m] centre of the box view.
     faces : tuple of BoardFace
-        The board view's faces, drawn side by side.
+        The board view's faces, drawn side by side (with a layout: its chips on each face).
     normalisation : str
         What the normalising length a is on this mount (the figure's caption states it).
+    caption : str
+        A line the figure writes under its title (the stack: the boards' spacing).
     board, top_view
         Boards only: the 2-D sketch (outline and keep-outs) and, when :meth:`Mount.drawing` was given a layout,
         its top view (chip footprints, axes, label anchors that do not collide).
@@ -163,6 +208,7 @@ class MountDrawing:
     centre: tuple[float, float, float] = (0.0, 0.0, 0.0)
     faces: tuple[BoardFace, ...] = ()
     normalisation: str = ""
+    caption: str = ""
     board: Any = None  # a board's top-view sketch (:class:`~.board.BoardSketch`: outline, keep-outs), or None
     top_view: Any = None  # with a layout: :class:`~.board.TopView` (chips, footprints, axes, label anchors)
 
@@ -178,6 +224,21 @@ def _no_points() -> np.ndarray:
 def _grid_lines(grid: np.ndarray) -> tuple[np.ndarray, ...]:
     """The polylines of a wireframe over a (I, J, 3) grid: every row and every column."""
     return tuple(grid[i] for i in range(grid.shape[0])) + tuple(grid[:, j] for j in range(grid.shape[1]))
+
+
+def _unit_size_of(board: Board, layout: Layout) -> int:
+    """Sensors per unit of a board layout: the parts' axis count, else the layout's ``meta.board.units`` (one entry
+    per unit, as optimise writes it), else the run of sensors sharing the first point."""
+    if board.part_axes is not None:
+        return len(board.part_axes[0])
+    units = ((layout.meta or {}).get("meta", {}).get("board") or (layout.meta or {}).get("board") or {}).get("units")
+    if units and layout.n % len(units) == 0 and layout.n // len(units) in (1, 2, 3):
+        return layout.n // len(units)
+    p = layout.positions
+    k = 1
+    while k < min(3, layout.n) and np.max(np.abs(p[k] - p[0])) <= 1e-9 * max(layout.size, 1e-12):
+        k += 1
+    return k
 
 
 class Mount:
@@ -198,6 +259,8 @@ class Mount:
         True for a discrete mount solved by exact enumeration (no smooth pieces).
     bound_meaning : str
         What an active box bound of a piece's theta is on this mount (for the verifier's notes).
+    geometry_bound_kind : str
+        What the mount's own bound (:meth:`geometry_bounds`) is, as a figure's legend names it.
     """
 
     name: ClassVar[str] = ""
@@ -206,6 +269,7 @@ class Mount:
     exact_models: ClassVar[tuple[str, ...]] = ()
     enumerated: ClassVar[bool] = False
     bound_meaning: ClassVar[str] = ""
+    geometry_bound_kind: ClassVar[str] = "the mount's geometry bound"
     size: float
 
     # -- construction ---------------------------------------------------------------------------
@@ -295,6 +359,24 @@ class Mount:
         with the bounding radius (the problem's bound is the larger of the two); {} when the mount has none."""
         return {}
 
+    def bound_kind(self, problem) -> str:
+        """What the problem's bound is (a figure's legend names it): the mount's own bound
+        (:attr:`geometry_bound_kind`) where :meth:`geometry_bounds` is the binding one for a term of the
+        objective, else the terms' closed-form bound (:attr:`layout_opt.terms.Term.bound_kind`)."""
+        rho = self.radius / self.size
+        own = self.geometry_bounds(problem)
+        kinds = []
+        for k, _ in problem.objective:
+            t = TERMS[k]
+            if t.bound is None:
+                continue
+            closed = t.bound(problem.n, rho, problem.units)
+            g = own.get(k)
+            kind = self.geometry_bound_kind if (g is not None and math.isfinite(g) and g > closed) else t.bound_kind
+            if kind not in kinds:
+                kinds.append(kind)
+        return " and ".join(kinds) or "bound"
+
     def constraint_rows(self, problem):
         """The mount's own constraint rows (a board's outline, keep-outs, footprints), or None."""
         return None
@@ -318,9 +400,13 @@ class Mount:
         """The mount's parameters as written into result.json (``mount_parameters``)."""
         return {"size": self.size}
 
-    def drawing(self) -> MountDrawing:
-        """How a figure draws the mount; this default (a mount without a drawing of its own) has no lines,
-        and the figure shows the parts in orthographic top, front and side views."""
+    def drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
+        """How a figure draws the mount (the drawing hook of :func:`layout_opt.plots.optimize.layout_figure`).
+
+        ``layout`` (and its ``units``: single, dual or triaxial; None: read from the layout) lets a mount put
+        the layout's own mount data into the drawing (a board: each part's footprint on its face); mounts whose
+        drawing does not depend on the layout ignore both. This default (a mount without a drawing of its own)
+        has no lines, and the figure shows the parts in orthographic top, front and side views."""
         return MountDrawing(lines=(), points=_no_points(), extent=self.radius,
                             normalisation=f"a = {_mm(self.size)} ({self.phrase}; bounding radius {_mm(self.radius)})")
 
@@ -456,7 +542,7 @@ class Sphere(Mount):
             )
         return out
 
-    def drawing(self) -> MountDrawing:
+    def drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
         u, v = np.mgrid[0: 2 * np.pi: 40j, 0: np.pi: 20j]
         grid = self.size * np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)], axis=-1)
         return MountDrawing(lines=_grid_lines(grid), points=_no_points(), extent=self.size, view="sphere",
@@ -638,7 +724,7 @@ class Cube(Mount):
                 + (" (all)" if done == total else "") + "; in-face positions in [-1, 1]^2 (edges and corners "
                 "included), bound with the corner radius sqrt(3) a"]
 
-    def drawing(self) -> MountDrawing:
+    def drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
         lines = []
         for s1 in (-1, 1):
             for s2 in (-1, 1):
@@ -705,6 +791,7 @@ class _Boarded:
 
     size: float
     board: Board | None
+    geometry_bound_kind: ClassVar[str] = "board bound (moment-arm relaxation over the outline)"
 
     # -- the board as resolved -----------------------------------------------------------------
     def features(self) -> Board | None:
@@ -874,6 +961,10 @@ class _Boarded:
                 "so a gap to it is the optimiser's (or the discrete choices'), not the flat geometry's")
 
     def board_drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
+        """The board view's data: one :class:`BoardFace` per level (each seen from outside: a top face from
+        above, a bottom face from below, mirrored so that y points down), its keep-outs and, with ``layout``,
+        each part's footprint turned by its orientation (:func:`~.board.top_view`); the 3-D lines of the
+        outline and keep-outs for the 3-D view."""
         brd, levels = self.features(), self.board_levels()
         r = self.board_radius()
         lines = []
@@ -887,12 +978,53 @@ class _Boarded:
                     q = q * np.minimum(1.0, rmax / np.where(nq > 0, nq, 1.0))[:, None]  # drawn inside the radius
                     lines.append(np.column_stack([q, np.full(len(q), lv.z)]))
         view = None
-        if layout is not None and units is not None:
+        if layout is not None:
+            k = UNIT_SIZES[units] if units is not None else _unit_size_of(brd, layout)
+            units = {1: "single", 2: "dual", 3: "triaxial"}[k]
             view = top_view(brd, levels, board_slots(brd, levels, units), layout, units)
         x0, x1, y0, y1 = brd.outline.bbox()
         ext = max(abs(x0), abs(x1), abs(y0), abs(y1), max(abs(lv.z) for lv in levels))
-        return MountDrawing(lines=tuple(lines), points=_no_points(), extent=ext,
-                            board=view.sketch if view is not None else sketch(brd, levels), top_view=view)
+        return MountDrawing(lines=tuple(lines), points=_no_points(), extent=ext, view="board",
+                            faces=self.board_faces(view), board=view.sketch if view is not None else sketch(brd, levels),
+                            top_view=view)
+
+    def board_faces(self, view=None) -> tuple[BoardFace, ...]:
+        """Every level as a :class:`BoardFace` (with the chips of ``view``, a :class:`~.board.TopView`)."""
+        brd, levels = self.features(), self.board_levels()
+        stacked = self.stack_spacing() is not None
+        out = []
+        for lv in levels:
+            below = lv.flip
+            e1, e2 = np.array([1.0, 0.0, 0.0]), np.array([0.0, -1.0 if below else 1.0, 0.0])
+            face = BoardFace(name="", origin=np.array([0.0, 0.0, lv.z]), e1=e1, e2=e2, outline=np.zeros((0, 2)))
+            mirror = np.array([1.0, -1.0 if below else 1.0])  # board (x, y) -> face (e1, e2)
+            feats = []
+            for j, ko in enumerate(brd.keep_outs):
+                if lv.face not in ko.faces:
+                    continue
+                circle = None
+                if ko.kind == "circle":
+                    cx, cy = np.asarray(ko.center, dtype=float) * mirror
+                    circle = (float(cx), float(cy), float(ko.radius))
+                label = (ko.label or f"keep_out[{j}]").removesuffix(f" ({ko.kind})")  # the shape is drawn
+                feats.append(BoardFeature("keep_out", ko.polyline()[:-1] * mirror, label, shape=ko.kind,
+                                          circle=circle))
+            chips = []
+            if view is not None:
+                for c in view.chips:
+                    if c["level"] != lv.name:
+                        continue
+                    k = len(c["sensors"])  # unit u holds sensors k (u - 1) ... k u - 1
+                    fp = np.asarray(c["footprint"], dtype=float)[:-1] * mirror if brd.footprint else np.zeros((0, 2))
+                    chips.append(BoardChip(sensors=tuple(range(k * (c["unit"] - 1), k * c["unit"])),
+                                           centre=np.asarray(c["centre"], dtype=float) * mirror, outline=fp,
+                                           part=c["part"], orientation_deg=float(c["orientation_deg"])))
+            which = (("lower", "upper")[lv.board] + " board, ") if stacked else ""
+            seen = "seen from below (mirrored: y points down)" if below else "seen from above"
+            name = f"{which}{lv.face} face (z = {lv.z * 1e3:+.4g} mm), {seen}"
+            out.append(dataclasses.replace(face, name=name, outline=brd.outline.array * mirror, features=tuple(feats),
+                                           footprint=brd.footprint, chips=tuple(chips), board=lv.board))
+        return tuple(out)
 
     def board_residual(self, positions):
         p = np.asarray(positions, dtype=float)
@@ -1026,8 +1158,8 @@ class Plane(_Boarded, Mount):
         return out
 
     def drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
-        if self.board is not None:  # the board's sketch; drawn with the orthographic fallback views for now
-            return dataclasses.replace(self.board_drawing(layout, units), view="", normalisation=(
+        if self.board is not None:  # every face of the board from outside, with the layout's parts
+            return dataclasses.replace(self.board_drawing(layout, units), normalisation=(
                 f"a = {_mm(self.size)}: the board half-length (bounding radius {_mm(self.radius)})"))
         a, b = self.size, self.half_width
         rect = np.array([[-a, -b, 0], [a, -b, 0], [a, b, 0], [-a, b, 0], [-a, -b, 0]], dtype=float)
@@ -1121,9 +1253,12 @@ class Stack(_Boarded, Mount):
         return {"size": self.size, "spacing": self.spacing, "board": self.board.to_dict()}
 
     def drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
-        return dataclasses.replace(self.board_drawing(layout, units), view="", normalisation=(
-            f"a = {_mm(self.size)}: the board half-length (two boards {self.spacing * 1e3:g} mm apart; bounding "
-            f"radius {_mm(self.radius)})"))
+        s = self.spacing * 1e3
+        return dataclasses.replace(self.board_drawing(layout, units), normalisation=(
+            f"a = {_mm(self.size)}: the board half-length (two boards {s:g} mm apart; bounding "
+            f"radius {_mm(self.radius)})"), caption=(
+            f"two identical boards, mid-planes s = {s:g} mm apart (lower at z = {-s / 2:g} mm, upper at z = "
+            f"{s / 2:g} mm), each drawn on its own"))
 
     def residual(self, positions):
         return self.board_residual(positions)
@@ -1183,7 +1318,7 @@ class Cylinder(Mount):
     def to_dict(self) -> dict:
         return {"size": self.size, "height": self.height}
 
-    def drawing(self) -> MountDrawing:
+    def drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
         u, z = np.mgrid[0: 2 * np.pi: 40j, -0.5: 0.5: 5j]
         grid = np.stack([self.size * np.cos(u), self.size * np.sin(u), self.height * z], axis=-1)
         return MountDrawing(lines=_grid_lines(grid), points=_no_points(), extent=max(self.size, self.height / 2),
@@ -1320,7 +1455,7 @@ class Sites(Mount):
                 "sites": [{"point": list(p), "axes": [list(map(list, a)) for a in sets]}
                           for p, sets in zip(self.sites.points, self.sites.axes, strict=True)]}
 
-    def drawing(self) -> MountDrawing:
+    def drawing(self, layout: Layout | None = None, units: str | None = None) -> MountDrawing:
         pts = np.array(self.sites.points if self.sites is not None else (), dtype=float).reshape(-1, 3)
         extent = float(np.max(np.abs(pts))) if pts.size else self.size
         norm = f"a = {_mm(self.size)}: the problem's normalising length"

@@ -52,6 +52,10 @@ class _Panel:
     ghosts: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # [mm] grey points of other panels
     sites: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # [mm] candidate sites
     fixed: list = field(default_factory=list)  # texts drawn in the panel that labels avoid
+    keep_clear: list = field(default_factory=list)  # polygons (k, 2) [mm] (chip footprints) that labels avoid
+    arrow_pt: float | None = None  # arrow shaft width [pt] (None: the default share of the axes width)
+    leader_px: float = 18.0  # a label farther than this from its point gets a leader line
+    label_pad_px: float = 2.0  # clearance around a label box
 
 
 def group_names(names: list[str]) -> str:
@@ -114,9 +118,12 @@ def _draw_parts(panel: _Panel, layout, ranks: np.ndarray, arrow_mm: float, scale
         long = np.linalg.norm(panel.d, axis=1) > 0.05
         if long.any():
             dd = panel.d[long] * arrow_mm
+            width = 0.0045
+            if panel.arrow_pt is not None:  # a fixed shaft width in points, as a share of the axes width
+                width = panel.arrow_pt / (72.0 * ax.get_position().width * ax.figure.get_figwidth())
             ax.quiver(panel.xy[long, 0], panel.xy[long, 1], dd[:, 0], dd[:, 1],
                       color=[c for c, k in zip(cols, long, strict=True) if k], angles="xy", scale_units="xy",
-                      scale=1.0, width=0.0045, headwidth=4.0, headlength=4.5, headaxislength=4.0, zorder=3)
+                      scale=1.0, width=width, headwidth=4.0, headlength=4.5, headaxislength=4.0, zorder=3)
             for p, v in zip(panel.xy[long], dd, strict=True):
                 tips += [p + v, p + 0.5 * v, p + 0.75 * v, p + 0.25 * v]
         for inner, sel in ((".", panel.out > OUT_TOL), ("x", panel.out < -OUT_TOL)):  # circled dot / cross
@@ -132,13 +139,17 @@ def _draw_parts(panel: _Panel, layout, ranks: np.ndarray, arrow_mm: float, scale
         texts = [group_names([layout.names[panel.idx[k]] for k in g]) for g in groups]
         obstacles = [np.asarray(tips).reshape(-1, 2), panel.ghosts, panel.sites]
         fixed = []
-        if panel.fixed:
+        if panel.fixed or panel.keep_clear:
             ax.apply_aspect()  # the final axes box, before measuring
             rend = ax.figure.canvas.get_renderer()
             for t in panel.fixed:
                 bb = t.get_window_extent(rend)
                 fixed.append([bb.x0, bb.y0, bb.x1, bb.y1])
-        place_labels(ax, anchors, texts, obstacles=np.concatenate(obstacles), fixed_boxes=fixed, fontsize=7.5)
+            for q in panel.keep_clear:  # a footprint's box on screen
+                px = ax.transData.transform(np.asarray(q, dtype=float).reshape(-1, 2))
+                fixed.append([*px.min(axis=0), *px.max(axis=0)])
+        place_labels(ax, anchors, texts, obstacles=np.concatenate(obstacles), fixed_boxes=fixed, fontsize=7.5,
+                     leader_px=panel.leader_px, pad_px=panel.label_pad_px)
 
 
 def _cover(ax, pts: np.ndarray, margin: float = 0.08) -> None:
@@ -408,73 +419,163 @@ def _cylinder_view(layout, drawing, fig, *, min_separation, keep_out, arrow):
     return [_Panel(ax=ax, idx=np.arange(len(pos)), xy=xy, d=d, out=out)], r_mm, min(r_mm, h_mm / 2)
 
 
+def _signed_axis(e: np.ndarray) -> tuple[int, float]:
+    """(index, sign) of the board axis a unit in-plane direction runs along."""
+    k = int(np.argmax(np.abs(e)))
+    return k, (1.0 if e[k] > 0 else -1.0)
+
+
+def _board_grid(faces) -> list[tuple[int, int]]:
+    """(row, column) of each face's panel: the boards side by side (one column group per board), a board's
+    faces side by side, or with two boards of two faces each one column per board (top faces above)."""
+    boards = sorted({f.board for f in faces})
+    per = [sum(1 for f in faces if f.board == b) for b in boards]
+    if len(boards) > 1 and max(per) > 1:
+        out, seen = [], {b: 0 for b in boards}
+        for f in faces:
+            out.append((seen[f.board], boards.index(f.board)))
+            seen[f.board] += 1
+        return out
+    return [(0, j) for j in range(len(faces))]
+
+
+def _board_geometry(faces) -> tuple[np.ndarray, np.ndarray, float]:
+    """(lower-left, upper-right, margin) [mm] of the board's data box: the outline's box (every face's, in
+    board coordinates) with a margin that holds the labels and the frame indicator."""
+    pts = []
+    for f in faces:
+        k1, s1 = _signed_axis(f.e1)
+        k2, s2 = _signed_axis(f.e2)
+        pts.append(1e3 * np.asarray(f.outline, dtype=float) * [s1, s2])
+    allp = np.concatenate(pts)
+    lo, hi = allp.min(axis=0), allp.max(axis=0)
+    return lo, hi, 0.16 * float(np.max(hi - lo))
+
+
 def _board_view(layout, drawing, fig, *, min_separation, keep_out, arrow):
+    """Every face of the board seen from outside, in board coordinates [mm] (a face seen from below keeps x to
+    the right and has y pointing down: its y axis is inverted, the drawing mirrored); outline, keep-outs (hatched),
+    each part's footprint as the mount gives it (:class:`~layout_opt.geometry.registry.BoardChip`), separation
+    circles; the axes and labels are drawn by :func:`_draw_parts`."""
     faces = drawing.faces
     pos = layout.positions
-    if len(faces) > 1:
-        dist = np.column_stack([f.plane_distance(pos) for f in faces])
-        face_of = np.argmin(dist, axis=1)
-    else:
-        face_of = np.zeros(len(pos), dtype=int)
     k = len(faces)
-    panels = []
-    scale = 1e3 * max(float(np.max(np.abs(np.asarray(f.outline)))) for f in faces)
+    # which face each sensor is on: the mount's chips where it gives them, else the nearest face plane
+    face_of = np.full(len(pos), -1)
     for j, face in enumerate(faces):
-        ax = fig.add_axes((0.03 + j * 0.96 / k, 0.12, 0.96 / k - 0.03, 0.74))
-        outline = 1e3 * np.asarray(face.outline, dtype=float)
-        ax.add_patch(Polygon(outline, closed=True, fc="#eef5ea", ec="0.25", lw=1.2, zorder=0))
+        for chip in face.chips:
+            face_of[list(chip.sensors)] = j
+    if np.any(face_of < 0):
+        dist = np.column_stack([f.plane_distance(pos) for f in faces])
+        face_of = np.where(face_of < 0, np.argmin(dist, axis=1), face_of)
+    grid = _board_grid(faces)
+    rows, cols = max(r for r, _ in grid) + 1, max(c for _, c in grid) + 1
+    lo, hi, m = _board_geometry(faces)
+    w_mm, h_mm = float(hi[0] - lo[0]) + 2 * m, float(hi[1] - lo[1]) + 2 * m
+    pw = {1: 7.6, 2: 6.0}.get(cols, 4.8)  # panel width [in]
+    ph = pw * h_mm / w_mm
+    top_in, bottom_in, gap_w, gap_h = (1.1 if drawing.caption else 0.9), 1.0, 0.7, 0.75
+    fw, fh = cols * pw + (cols - 1) * gap_w + 0.9, rows * ph + (rows - 1) * gap_h + top_in + bottom_in
+    fig.set_size_inches(fw, fh)
+    chips_all = [c for f in faces for c in f.chips if len(c.outline)]
+    if chips_all:  # arrows at chip scale: 0.85 of the nearest chip centre, at least a chip length, at most
+        # 1.6 chip lengths or 12 % of the board's short side
+        chip_mm = 1e3 * max(float(np.max(np.ptp(c.outline, axis=0))) for c in chips_all)
+        nn = math.inf
+        for f in faces:
+            cc = 1e3 * np.array([c.centre for c in f.chips]).reshape(-1, 2)
+            if len(cc) > 1:
+                dist = np.linalg.norm(cc[:, None] - cc[None], axis=2) + np.diag(np.full(len(cc), np.inf))
+                nn = min(nn, float(dist.min()))
+        arrow_mm = float(np.clip(0.85 * nn, chip_mm, max(1.6 * chip_mm, 0.12 * float(np.min(hi - lo)))))
+    else:
+        arrow_mm = arrow * min(layout.size * 1e3, float(np.min(hi - lo)) / 2)
+    panels = []
+    for j, face in enumerate(faces):
+        r, c = grid[j]
+        x0 = (0.6 + c * (pw + gap_w)) / fw
+        y0 = (bottom_in + (rows - 1 - r) * (ph + gap_h)) / fh
+        ax = fig.add_axes((x0, y0, pw / fw, ph / fh))
+        k1, s1 = _signed_axis(face.e1)
+        k2, s2 = _signed_axis(face.e2)
+        sign = np.array([s1, s2])  # face (e1, e2) -> board coordinates; an axis with sign -1 is inverted
+        outline = 1e3 * np.asarray(face.outline, dtype=float) * sign
+        ax.add_patch(Polygon(outline, closed=True, fc="#eef5ea", ec="0.25", lw=1.2, zorder=0, gid="board-outline"))
+        keep_clear = []
+        feature_labels = []
         for feat in face.features:
-            poly = 1e3 * np.asarray(feat.polygon, dtype=float)
-            if feat.kind == "hole":
-                ax.add_patch(Polygon(poly, closed=True, fc="white", ec="0.3", lw=0.9, zorder=1))
+            poly = 1e3 * np.asarray(feat.polygon, dtype=float) * sign
+            style = ({"fc": "white", "ec": "0.3", "lw": 0.9} if feat.kind == "hole" else
+                     {"fc": (0.84, 0.15, 0.16, 0.14), "ec": "tab:red", "lw": 0.9, "hatch": "////"})
+            if feat.circle is not None:
+                cx, cy, rad = feat.circle
+                ctr = 1e3 * np.array([cx, cy]) * sign
+                ax.add_patch(Circle(tuple(ctr), 1e3 * rad, zorder=1, gid=f"board-{feat.kind}", **style))
             else:
-                ax.add_patch(Polygon(poly, closed=True, fc="tab:red", alpha=0.12, ec="tab:red", lw=0.9,
-                                     hatch="///", zorder=1))
+                ax.add_patch(Polygon(poly, closed=True, zorder=1, gid=f"board-{feat.kind}", **style))
+            keep_clear.append(poly)  # labels keep off the keep-outs where they can
             if feat.label:
-                c = poly.mean(axis=0)
-                ax.text(c[0], c[1], feat.label, fontsize=6.5, color="0.35", ha="center", va="center", zorder=2)
+                feature_labels.append((poly.mean(axis=0) if feat.circle is None else ctr, feat.label, poly))
         idx = np.flatnonzero(face_of == j)
-        rel = (pos[idx] - face.origin) * 1e3
-        xy = np.column_stack([rel @ face.e1, rel @ face.e2])
+        xy = 1e3 * face.coordinates(pos[idx]) * sign
         d, out = _in_view(layout.axes[idx], face.e1, face.e2, np.cross(face.e1, face.e2))
-        if face.footprint is not None:
-            _footprints(ax, xy, d, 1e3 * np.asarray(face.footprint, dtype=float))
+        d = d * sign
+        for chip in face.chips:
+            if len(chip.outline):
+                q = 1e3 * np.asarray(chip.outline, dtype=float) * sign
+                ax.add_patch(Polygon(q, closed=True, fc="0.82", ec="0.3", lw=0.7, zorder=2, gid="board-chip"))
+                keep_clear.append(q)
         if min_separation:
-            for p in xy:
-                ax.add_patch(Circle(tuple(p), 0.5e3 * min_separation, fill=False, ec="tab:olive", lw=0.6,
-                                    ls="--", zorder=1))
-        lo, hi = outline.min(axis=0), outline.max(axis=0)
-        m = 0.18 * float(np.max(hi - lo))
+            for p in xy[_first_of_points(xy)]:
+                ax.add_patch(Circle(tuple(p), 0.5e3 * min_separation, fill=False, ec="tab:olive", lw=0.6, ls="--",
+                                    zorder=1, gid="min-separation"))
         ax.set_xlim(lo[0] - m, hi[0] + m)
         ax.set_ylim(lo[1] - m, hi[1] + m)
+        if s1 < 0:
+            ax.invert_xaxis()
+        if s2 < 0:
+            ax.invert_yaxis()
         ax.set_aspect("equal", adjustable="box")
-        _frame_arrows(ax, (lo[0] - 0.7 * m, lo[1] - 0.7 * m), _axis_name(face.e1), _axis_name(face.e2),
-                      0.35 * m)
-        ax.set_title(f"{face.name}: {len(idx)} sensors", fontsize=9)
-        ax.set_xlabel(f"{_axis_name(face.e1)} [mm]", fontsize=8)
-        ax.set_ylabel(f"{_axis_name(face.e2)} [mm]", fontsize=8)
+        _board_frame(ax, lo, hi, m, "xyz"[k1], "xyz"[k2], s1 < 0, s2 < 0)
+        nparts = len(face.chips) if face.chips else len(_first_of_points(xy))
+        ax.set_title(f"{face.name}\n{nparts} parts, {len(idx)} sensors", fontsize=9)
+        ax.set_xlabel(f"{'xyz'[k1]} [mm]" + (" (pointing left)" if s1 < 0 else ""), fontsize=8)
+        ax.set_ylabel(f"{'xyz'[k2]} [mm]" + (" (pointing down)" if s2 < 0 else ""), fontsize=8)
         ax.tick_params(labelsize=7)
-        panels.append(_Panel(ax=ax, idx=idx, xy=xy, d=d, out=out, fixed=list(ax.texts)))
-    half = min(float(np.min(np.ptp(1e3 * np.asarray(f.outline, dtype=float), axis=0))) / 2 for f in faces)
-    return panels, scale, half
+        fixed = list(ax.texts)
+        if feature_labels:
+            anchors = np.array([f[0] for f in feature_labels])
+            arts = place_labels(ax, anchors, [f[1] for f in feature_labels], obstacles=np.concatenate(
+                [xy.reshape(-1, 2)] + [q for q in keep_clear]) if len(xy) or keep_clear else None,
+                fontsize=6.5, colors=["tab:red"] * len(anchors), point_px=3.0, leader_px=4.0)
+            for t in arts:
+                t.set_gid("board-feature-label")
+            fixed += arts
+        panels.append(_Panel(ax=ax, idx=idx, xy=xy, d=d, out=out, fixed=fixed, keep_clear=keep_clear, arrow_pt=1.1,
+                             leader_px=4.0 if face.chips else 18.0, label_pad_px=3.5))
+    half = arrow_mm / arrow
+    return panels, 1e3 * float(np.max(np.abs(np.concatenate([np.asarray(f.outline) for f in faces])))), half
 
 
-def _footprints(ax, xy, d, size) -> None:
-    """Each part's chip body, turned by the in-plane angle of its first sensor's axis (or its second's when
-    the first is normal to the board)."""
-    done = set()
-    for p in xy:
-        key = (round(p[0], 6), round(p[1], 6))
-        if key in done:
-            continue
-        done.add(key)
-        same = [j for j in range(len(xy)) if np.max(np.abs(xy[j] - p)) < 1e-6]
-        vec = next((d[j] for j in same if np.linalg.norm(d[j]) > 0.5), None)
-        ang = math.atan2(vec[1], vec[0]) if vec is not None else 0.0
-        c, s = math.cos(ang), math.sin(ang)
-        rot = np.array([[c, -s], [s, c]])
-        corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * size / 2
-        ax.add_patch(Polygon(p + corners @ rot.T, closed=True, fc="0.8", ec="0.35", lw=0.7, zorder=2))
+def _first_of_points(xy: np.ndarray) -> np.ndarray:
+    """Indices of the first of each group of coincident points (k, 2)."""
+    return np.array([g[0] for g in _groups_2d(xy, 1e-6 * max(1.0, float(np.max(np.abs(xy))) if len(xy) else 1.0))],
+                    dtype=int)
+
+
+def _board_frame(ax, lo, hi, m, right: str, up: str, flip_x: bool, flip_y: bool) -> None:
+    """The board-frame indicator in the lower-left corner of the panel as seen: arrows along +right and +up
+    in board coordinates (on an inverted axis the arrow points left / down)."""
+    length = 0.45 * m
+    ox = hi[0] + 0.55 * m if flip_x else lo[0] - 0.55 * m
+    oy = hi[1] + 0.55 * m if flip_y else lo[1] - 0.55 * m
+    dx, dy = length, length
+    kw = {"arrowstyle": "->", "lw": 0.9, "color": "0.3"}
+    ax.annotate("", xy=(ox + dx, oy), xytext=(ox, oy), arrowprops=kw, zorder=2)
+    ax.annotate("", xy=(ox, oy + dy), xytext=(ox, oy), arrowprops=kw, zorder=2)
+    ax.text(ox + dx * 1.12, oy, f"+{right}", fontsize=7, color="0.3", va="center",
+            ha="right" if flip_x else "left")
+    ax.text(ox, oy + dy * 1.12, f"+{up}", fontsize=7, color="0.3", ha="center", va="top" if flip_y else "bottom")
 
 
 _ORTHO = (  # name, right, up, towards the viewer
@@ -541,7 +642,7 @@ def layout_view_figure(layout, drawing, *, title: str = "", arrow: float = 0.45,
         view = ""
     build, size = _VIEWS[view]
     if view == "board":
-        size = (5.8 * len(drawing.faces) + 0.6, 5.4)
+        size = (8.0, 6.0)  # the board view sets the figure's size from its panels
     fig = new_figure(*size)
     panels, scale, length = build(layout, drawing, fig, min_separation=min_separation, keep_out=tuple(keep_out),
                                   arrow=arrow)
@@ -553,7 +654,8 @@ def layout_view_figure(layout, drawing, *, title: str = "", arrow: float = 0.45,
             view=view)
     norm = drawing.normalisation or f"a = {a_mm:g} mm"
     first = title or f"{layout.name}: N = {layout.n}"
-    fig.suptitle(f"{first}\n{norm}; indices normalised by a; lengths in mm", fontsize=10, y=0.99)
+    caption = f"\n{drawing.caption}" if drawing.caption else ""
+    fig.suptitle(f"{first}\n{norm}; indices normalised by a; lengths in mm{caption}", fontsize=10, y=0.99)
     return fig
 
 
@@ -586,10 +688,16 @@ def _legend(fig, layout, ranks, panels, *, min_separation, keep_out, drawing, vi
     if view == "board":
         feats = {f.kind for face in drawing.faces for f in face.features}
         if "keep_out" in feats:
-            items.append((Patch(fc="tab:red", alpha=0.25, hatch="///", ec="tab:red"), "keep-out"))
+            items.append((Patch(fc=(0.84, 0.15, 0.16, 0.14), hatch="////", ec="tab:red"),
+                          "keep-out (as in the problem file)"))
         if "hole" in feats:
             items.append((Patch(fc="white", ec="0.3"), "hole"))
-        if any(face.footprint is not None for face in drawing.faces):
+        chips = [c for face in drawing.faces for c in face.chips if len(c.outline)]
+        if chips:
+            fp = next(f.footprint for f in drawing.faces if f.footprint is not None)
+            items.append((Patch(fc="0.82", ec="0.3"), f"part footprint {1e3 * fp[0]:g} x {1e3 * fp[1]:g} mm, "
+                                                     "turned by its orientation"))
+        elif any(face.footprint is not None for face in drawing.faces):
             items.append((Patch(fc="0.8", ec="0.35"), "chip footprint"))
     fig.legend([h for h, _ in items], [lab for _, lab in items], loc="upper center", bbox_to_anchor=(0.5, 0.05),
                ncol=min(4, len(items)), fontsize=8, frameon=False)

@@ -16,7 +16,7 @@ _STATUS_COLOURS = {"converged": "tab:blue", "converged_inaccurate": "tab:cyan", 
 
 
 def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount=None, min_separation: float | None = None,
-                  keep_out=()) -> Figure:
+                  keep_out=(), units: str | None = None) -> Figure:
     """The layout in the view a designer uses for its mount (:mod:`layout_opt.plots.layout_views`).
 
     ``mount`` is a mount of the registry (:mod:`layout_opt.geometry.registry`, e.g. ``problem.mounting``),
@@ -26,6 +26,8 @@ def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount=None, m
     every face from outside; any other mount: orthographic top, front and side views). Each axis is an
     arrow of ``arrow`` a; ``min_separation`` [m] draws the separation circles, ``keep_out`` (direction,
     angle_deg) pairs the keep-out cones. The title's second line states the normalising length a.
+    The mount's drawing hook is given the layout (and ``units``, single / dual / triaxial; None: the mount
+    reads them from the layout): a board puts each part's footprint, turned by its orientation, on its face.
     """
     from ..geometry.registry import mount_from_fields
     from .layout_views import layout_view_figure
@@ -36,8 +38,8 @@ def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount=None, m
         mount = mount_from_fields(mount.get("mount", "sphere"), mount.get("size", layout.size),
                                   half_width=mount.get("half_width"), height=mount.get("height"),
                                   sites=mount.get("sites"))
-    return layout_view_figure(layout, mount.drawing(), title=title, arrow=arrow, min_separation=min_separation,
-                              keep_out=keep_out)
+    return layout_view_figure(layout, mount.drawing(layout, units), title=title, arrow=arrow,
+                              min_separation=min_separation, keep_out=keep_out)
 
 
 def starts_figure(result) -> Figure:
