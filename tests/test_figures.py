@@ -27,14 +27,12 @@ OPTIMIZED = sorted(p.parent.name for p in RESULTS.glob("*/result.json") if (ROOT
                    .is_file())
 # one committed result per view in the default run (shared points, keep-out and separation on the sphere); the
 # other committed results run with -m slow
-DEFAULT = {"board-triaxial-12", "cube-single-12", "cylinder-single-12", "paper-sphere-dual-12", "sites-housing-8",
-           "sphere-constrained-10"}
-# boards with features (outline, keep-outs, faces) are drawn with the orthographic fallback until the board
-# mount fills the BoardFace data of the board view: each sensor is then labelled once per panel (issue 16)
-_BOARD_FALLBACK = {"board-single-10", "board-triaxial-8", "board-triaxial-32", "board-stack-triaxial-8"}
-CASES = [n if n in DEFAULT else pytest.param(n, marks=[pytest.mark.slow] + (
-    [pytest.mark.xfail(strict=False, reason="board layout view not yet fed by the board mount (fallback views)")]
-    if n in _BOARD_FALLBACK else [])) for n in OPTIMIZED]
+# (boards: the plain board and both faces of a board with features; the other boards and the stack run with -m slow)
+DEFAULT = {"board-triaxial-12", "board-triaxial-8", "cube-single-12", "cylinder-single-12", "paper-sphere-dual-12",
+           "sites-housing-8", "sphere-constrained-10"}
+# boards with features (outline, keep-outs, faces) and the stack: the board view fed by the mount's BoardFace data
+BOARDS = ("board-single-10", "board-triaxial-8", "board-triaxial-32", "board-stack-triaxial-8")
+CASES = [n if n in DEFAULT else pytest.param(n, marks=[pytest.mark.slow]) for n in OPTIMIZED]
 MOUNT_PHRASE = {"sphere": "the sphere radius", "cube": "the cube half-side", "plane": "the board half-length",
                 "stack": "the board half-length",
                 "cylinder": "the cylinder radius", "sites": "normalising length"}
@@ -107,8 +105,10 @@ def test_layout_figure_on_every_committed_result(name):
     res = committed_result(name)
     prob, lay = res.problem, res.best_layout
     fig = _strict(layout_figure, lay, title=name, mount=prob.mounting, min_separation=prob.min_separation,
-                  keep_out=prob.keep_out)
+                  keep_out=prob.keep_out, units=prob.units)
     _assert_labels_clear(fig)
+    if prob.mounting.drawing().view == "board":
+        _assert_labels_inside_their_panels(fig)
     title = fig._suptitle.get_text()
     assert "a = " in title and MOUNT_PHRASE[prob.mount] in title, title
     # every sensor named exactly once over the flat panels (sensors sharing a point share one label)
@@ -116,12 +116,21 @@ def test_layout_figure_on_every_committed_result(name):
              for n in _expand(t.get_text())]
     assert sorted(names) == sorted(lay.names), names
     view = prob.mounting.drawing().view
-    expected = {"plane": "board", "cube": "box", "cylinder": "cylinder", "sphere": "sphere"}.get(prob.mount)
+    expected = {"plane": "board", "stack": "board", "cube": "box", "cylinder": "cylinder", "sphere": "sphere"}.get(
+        prob.mount)
     if expected:
         assert view == expected
     if prob.units != "single":  # units share a point: one label per unit
         labels = [t.get_text() for t in fig.findobj(lambda a: getattr(a, "get_gid", lambda: None)() == LABEL_GID)]
         assert len(labels) == prob.n_units
+
+
+def _assert_labels_inside_their_panels(fig) -> None:
+    """Every part label lies inside its own axes (nothing clipped, none over another panel or the legend)."""
+    for ax, b in label_boxes(fig, draw=False):
+        e = ax.get_window_extent()
+        assert e.x0 <= b[0] and e.y0 <= b[1] and b[2] <= e.x1 and b[3] <= e.y1, \
+            f"a label leaves its panel {ax.get_title()!r}: {b} not in {e.extents}"
 
 
 def test_sites_housing_is_drawn_as_a_box_net_and_scattered_sites_fall_back_to_orthographic_views():
@@ -147,7 +156,7 @@ def test_sites_housing_is_drawn_as_a_box_net_and_scattered_sites_fall_back_to_or
 def test_board_view_draws_two_faces_with_holes_keep_outs_and_footprints():
     from matplotlib.patches import Polygon
 
-    from layout_opt.geometry.registry import BoardFace, BoardFeature, MountDrawing
+    from layout_opt.geometry.registry import BoardChip, BoardFace, BoardFeature, MountDrawing
     from layout_opt.model import Layout
     from layout_opt.plots.layout_views import layout_view_figure
 
@@ -156,10 +165,18 @@ def test_board_view_draws_two_faces_with_holes_keep_outs_and_footprints():
     t = np.linspace(0, 2 * np.pi, 24)
     hole = np.column_stack([-0.034 + 0.0016 * np.cos(t), 0.019 + 0.0016 * np.sin(t)])
     keep = np.array([[-0.01, -0.008], [0.012, -0.008], [0.012, 0.008], [-0.01, 0.008]])
+    sq = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * 0.0015
+
+    def chip(sensors, c):
+        return BoardChip(sensors=sensors, centre=np.array(c), outline=np.array(c) + sq)
+
     top = BoardFace("top (+z)", np.array([0, 0, 8e-4]), np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), rect,
-                    (BoardFeature("hole", hole, "M3"), BoardFeature("keep_out", keep, "MCU")), (0.003, 0.003))
+                    (BoardFeature("hole", hole, "M3"), BoardFeature("keep_out", keep, "MCU")), (0.003, 0.003),
+                    chips=(chip((0, 1), (0.03, 0.02)), chip((2,), (-0.03, -0.015))))
+    # seen from below: face coordinates (x, -y)
     bottom = BoardFace("bottom (-z), seen from below", np.array([0, 0, -8e-4]), np.array([1.0, 0, 0]),
-                       np.array([0, -1.0, 0]), rect, (BoardFeature("hole", hole * [1, -1], "M3"),), (0.003, 0.003))
+                       np.array([0, -1.0, 0]), rect, (BoardFeature("hole", hole * [1, -1], "M3"),), (0.003, 0.003),
+                       chips=(chip((3, 4), (0.02, 0.01)), chip((5,), (-0.025, -0.015))))
     drawing = MountDrawing(lines=(), points=np.zeros((0, 3)), extent=a, view="board", faces=(top, bottom),
                            normalisation="a = 40 mm: the board half-length")
     pos = np.array([[0.03, 0.02, 8e-4], [0.03, 0.02, 8e-4], [-0.03, -0.015, 8e-4], [0.02, -0.01, -8e-4],
@@ -168,12 +185,105 @@ def test_board_view_draws_two_faces_with_holes_keep_outs_and_footprints():
     lay = Layout(name="two-face", size=a, positions=pos, axes=axes)
     fig = _strict(layout_view_figure, lay, drawing, title="board", min_separation=0.008)
     _assert_labels_clear(fig)
+    _assert_labels_inside_their_panels(fig)
     panels = [ax for ax in fig.axes if ax.get_title().startswith(("top", "bottom"))]
-    assert [ax.get_title() for ax in panels] == ["top (+z): 3 sensors", "bottom (-z), seen from below: 3 sensors"]
+    assert [ax.get_title() for ax in panels] == ["top (+z)\n2 parts, 3 sensors",
+                                                 "bottom (-z), seen from below\n2 parts, 3 sensors"]
     # outline + hole + keep-out + 2 chip footprints on top, outline + hole + 2 footprints below
     assert [sum(isinstance(p, Polygon) for p in ax.patches) for ax in panels] == [5, 4]
     labels = [[t.get_text() for t in ax.texts if t.get_gid() == LABEL_GID] for ax in panels]
     assert labels == [["A1/A2", "A3"], ["A4/A5", "A6"]]
+    # the face seen from below is in board coordinates with y pointing down: its chip at board y = -10 mm
+    assert panels[1].yaxis_inverted() and not panels[0].yaxis_inverted()
+    chips = [p for p in panels[1].patches if p.get_gid() == "board-chip"]
+    assert np.allclose(chips[0].get_xy()[:4].mean(axis=0), [20.0, -10.0])
+
+
+# -- the board view from the board mount's data --------------------------------------------------------------
+def _board_figure(name):
+    from layout_opt.plots.optimize import layout_figure
+
+    res = committed_result(name)
+    prob = res.problem
+    fig = _strict(layout_figure, res.best_layout, title=name, mount=prob.mounting,
+                  min_separation=prob.min_separation, keep_out=prob.keep_out, units=prob.units)
+    return res, fig
+
+
+def _by_gid(ax, gid):
+    return [p for p in ax.patches if p.get_gid() == gid]
+
+
+def test_board_view_draws_the_mounts_footprints_and_keep_outs():
+    """board-triaxial-8 (both faces): every patch of a face panel is the mount's: the outline, the keep-outs of
+    that face, one footprint per part (at the mount's BoardChip outline), one separation circle per part."""
+    res, fig = _board_figure("board-triaxial-8")
+    prob, lay = res.problem, res.best_layout
+    drawing = prob.mounting.drawing(lay, prob.units)
+    panels = [ax for ax in fig.axes if " face (z = " in ax.get_title()]
+    assert len(panels) == len(drawing.faces) == 2
+    on_face = {"top": np.sum(lay.positions[::3, 2] > 0), "bottom": np.sum(lay.positions[::3, 2] < 0)}
+    for ax, face in zip(panels, drawing.faces, strict=True):
+        side = "top" if face.origin[2] > 0 else "bottom"
+        n_ko = sum(1 for ko in prob.board.keep_outs if side in ko.faces)
+        assert len(face.chips) == on_face[side] and len(face.features) == n_ko
+        assert len(_by_gid(ax, "board-outline")) == 1
+        assert len(_by_gid(ax, "board-keep_out")) == n_ko
+        assert len(_by_gid(ax, "board-chip")) == len(face.chips)
+        assert len(_by_gid(ax, "min-separation")) == len(face.chips)
+        assert len(ax.patches) == 1 + n_ko + 2 * len(face.chips)  # nothing else drawn
+        # each footprint where the mount puts it (face coordinates -> board coordinates [mm])
+        sign = np.array([1.0, face.e2[1]])
+        drawn = sorted(tuple(np.round(p.get_xy()[:4].mean(axis=0), 6)) for p in _by_gid(ax, "board-chip"))
+        given = sorted(tuple(np.round(1e3 * c.outline.mean(axis=0) * sign, 6)) for c in face.chips)
+        assert drawn == given
+        assert ax.yaxis_inverted() == (side == "bottom")  # seen from below: y points down
+    # the figure follows the mount's data: one chip fewer on the top face, one footprint fewer drawn
+    import dataclasses as dc
+
+    from layout_opt.plots.layout_views import layout_view_figure
+
+    top = drawing.faces[0]
+    fewer = dc.replace(drawing, faces=(dc.replace(top, chips=top.chips[1:]),) + drawing.faces[1:])
+    fig2 = _strict(layout_view_figure, lay, fewer, title="fewer")
+    assert len(_by_gid(fig2.axes[0], "board-chip")) == len(top.chips) - 1
+
+
+@pytest.fixture(scope="module")
+def board32():
+    return _board_figure("board-triaxial-32")
+
+
+def test_board_labels_do_not_collide_on_board_triaxial_32(board32):
+    res, fig = board32
+    _assert_labels_clear(fig)
+    _assert_labels_inside_their_panels(fig)
+    boxes = [b for _, b in label_boxes(fig, draw=False)]
+    assert len(boxes) == res.problem.n_units == 32
+    # and no part label covers a chip footprint
+    ax = fig.axes[0]
+    chips = [ax.transData.transform(p.get_xy()) for p in _by_gid(ax, "board-chip")]
+    chip_boxes = [np.array([*c.min(axis=0), *c.max(axis=0)]) for c in chips]
+    assert len(chip_boxes) == 32
+    assert not [(i, j) for i, j in overlapping_pairs(boxes + chip_boxes, tol_px=0.5) if i < 32 <= j]
+
+
+def test_board_label_check_fails_with_labels_forced_onto_the_parts(board32):
+    """The checks can fail: the same labels moved onto their parts' positions overlap each other and the chips."""
+    res, fig = board32
+    ax = fig.axes[0]
+    labels = [t for t in ax.texts if t.get_gid() == LABEL_GID]
+    saved = [t.xyann for t in labels]
+    try:
+        for t in labels:
+            t.xyann = (0.0, 0.0)  # the text centred on its anchor
+        boxes = [b for _, b in label_boxes(fig)]
+        assert overlapping_pairs(boxes), "labels on the 4 mm part pitch should overlap"
+        anchors = ax.transData.transform(np.array([t.xy for t in labels]))
+        assert boxes_over_points(boxes, anchors)
+    finally:
+        for t, xy in zip(labels, saved, strict=True):
+            t.xyann = xy
 
 
 # -- label placement ----------------------------------------------------------------------------------------
@@ -230,6 +340,21 @@ def test_starts_figure_on_every_committed_result(name):
     if res.bound is not None:
         lo, hi = main.get_ylim()
         assert lo <= res.bound <= hi, "the bound line is outside the y-range"
+
+
+def test_starts_legend_names_the_bound_by_its_kind():
+    """A board's bound is the board's own relaxation, not a closed form: the legend says so (the kind comes from
+    the mount registry); the sphere's stays the terms' closed-form bound."""
+    from layout_opt.plots.optimize import starts_figure
+
+    for name, kind in (("board-triaxial-8", "board bound (moment-arm relaxation over the outline)"),
+                       ("sphere-constrained-10", "closed-form bound")):
+        res = committed_result(name)
+        assert res.problem.mounting.bound_kind(res.problem) == kind
+        fig = _strict(starts_figure, res)
+        texts = _legend_texts(fig)
+        assert any(t.startswith(f"{kind} {res.bound:.6f}") for t in texts), texts
+        assert ("closed-form" in " ".join(texts)) == (kind == "closed-form bound")
 
 
 def _values_drawn(ax) -> list[float]:

@@ -44,7 +44,7 @@ def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount=None, m
 
 def starts_figure(result) -> Figure:
     """The objective value reached by every start (sorted), coloured by status; right: its distance to the
-    closed-form bound on a log scale (floored at 1e-16), or, for an objective without a bound (a weighted
+    problem's bound (named by what it is: :meth:`~layout_opt.geometry.registry.Mount.bound_kind`) on a log scale (floored at 1e-16), or, for an objective without a bound (a weighted
     objective with a term that has none), its distance to the best start.
 
     Starts without a finite feasible value (infeasible, failed) are never drawn as values: they are marked
@@ -66,6 +66,8 @@ def starts_figure(result) -> Figure:
     values = [s.objective for s in good]
     best = values[0] if values else None
     bound = result.bound
+    # what the bound is (the mount's own, e.g. a board's relaxation, or the terms' closed form): the registries say
+    kind = prob.mounting.bound_kind(prob) if bound is not None else ""
     ref, ref_label = (bound, "bound") if bound is not None else (best, "best start")
     for status, colour in _STATUS_COLOURS.items():
         sel = [s for s in good if s.status == status]
@@ -81,7 +83,7 @@ def starts_figure(result) -> Figure:
                 st.scatter([xs[s.index] for s in sel], [0.0] * len(sel), marker="x", color=colour, s=36, zorder=3,
                            label=f"{status}, no feasible value" if st is strips[0] else None)
     if bound is not None and values:
-        ax.axhline(bound, color="k", linestyle="--", linewidth=1, label=f"closed-form bound {bound:.6f}")
+        ax.axhline(bound, color="k", linestyle="--", linewidth=1, label=f"{kind} {bound:.6f}")
         ax2.axhline(prob.certify_tol, color="tab:green", linestyle=":", linewidth=1.2,
                     label=f"certificate tolerance {prob.certify_tol:g}")
     if values:
@@ -97,7 +99,7 @@ def starts_figure(result) -> Figure:
     else:
         for a in (ax, ax2):
             a.text(0.5, 0.5, "no start reached a finite feasible value"
-                   + (f"\n(closed-form bound {bound:.6f})" if bound is not None else ""), transform=a.transAxes,
+                   + (f"\n({kind} {bound:.6f})" if bound is not None else ""), transform=a.transAxes,
                    ha="center", va="center", fontsize=9, color="tab:red")
             a.yaxis.set_major_locator(NullLocator())
     n = max(len(order), 1)
