@@ -424,6 +424,37 @@ def test_top_view_data_of_the_committed_example():
             assert not (r[0] < s[1] - 1e-12 and s[0] < r[1] - 1e-12 and r[2] < s[3] - 1e-12 and s[2] < r[3] - 1e-12)
 
 
+@pytest.mark.parametrize("name", ["board-triaxial-8", "board-stack-triaxial-8"])
+def test_board_faces_of_the_mount_drawing(name):
+    """The board view's data comes from the mount: one BoardFace per level, each part on the face of its level at
+    its position (face coordinates: (x, y) from above, (x, -y) seen from below), footprints turned by the part's
+    orientation, the keep-outs of that face; without a layout the same faces without chips."""
+    prob, _ = load_problem(ROOT / "problems" / f"{name}.yaml")
+    lay = load_layout(ROOT / "results" / name / "layout.yaml")
+    mount = prob.mounting
+    drawing = mount.drawing(lay, prob.units)
+    assert drawing.view == "board" and mount.drawing(lay).faces[0].chips  # units read from the layout too
+    levels = mount.board_levels()
+    assert len(drawing.faces) == len(levels)
+    assert sorted(i for f in drawing.faces for c in f.chips for i in c.sensors) == list(range(lay.n))
+    for face, lv in zip(drawing.faces, levels, strict=True):
+        assert face.origin[2] == pytest.approx(lv.z) and face.board == lv.board
+        below = lv.face == "bottom"
+        assert np.allclose(np.cross(face.e1, face.e2), [0, 0, -1.0 if below else 1.0])  # seen from outside
+        assert ("seen from below (mirrored" in face.name) == below
+        assert len(face.features) == sum(1 for ko in prob.board.keep_outs if lv.face in ko.faces)
+        for chip in face.chips:
+            p = lay.positions[list(chip.sensors)]
+            assert np.allclose(p[:, 2], lv.z)
+            assert np.allclose(chip.centre, face.coordinates(p[:1])[0])
+            hx, hy = prob.board.footprint[0] / 2, prob.board.footprint[1] / 2
+            assert np.allclose(np.sort(np.abs(chip.outline - chip.centre), axis=0), [[hx, hy]] * 4)
+    if mount.stack_spacing() is not None:
+        assert f"s = {mount.spacing * 1e3:g} mm" in drawing.caption
+        assert {f.board for f in drawing.faces} == {0, 1}
+    assert all(not f.chips for f in mount.drawing().faces)
+
+
 # -- the stack ---------------------------------------------------------------------------------------------
 def test_stack_levels_bound_and_mirror_symmetry():
     brd = Board(outline=rectangle((0, 0), (0.06, 0.04)), part_axes=(tuple(E),), orientations=(0, 90),

@@ -479,7 +479,7 @@ def _board_view(layout, drawing, fig, *, min_separation, keep_out, arrow):
     fig.set_size_inches(fw, fh)
     chips_all = [c for f in faces for c in f.chips if len(c.outline)]
     if chips_all:  # arrows at chip scale: 0.85 of the nearest chip centre, at least a chip length, at most
-        # 1.6 chip lengths or 12 % of the board's short side
+        # 1.6 chip lengths or 16 % of the board's short side
         chip_mm = 1e3 * max(float(np.max(np.ptp(c.outline, axis=0))) for c in chips_all)
         nn = math.inf
         for f in faces:
@@ -487,7 +487,7 @@ def _board_view(layout, drawing, fig, *, min_separation, keep_out, arrow):
             if len(cc) > 1:
                 dist = np.linalg.norm(cc[:, None] - cc[None], axis=2) + np.diag(np.full(len(cc), np.inf))
                 nn = min(nn, float(dist.min()))
-        arrow_mm = float(np.clip(0.85 * nn, chip_mm, max(1.6 * chip_mm, 0.12 * float(np.min(hi - lo)))))
+        arrow_mm = float(np.clip(0.85 * nn, chip_mm, max(1.6 * chip_mm, 0.16 * float(np.min(hi - lo)))))
     else:
         arrow_mm = arrow * min(layout.size * 1e3, float(np.min(hi - lo)) / 2)
     panels = []
@@ -666,7 +666,8 @@ def _legend(fig, layout, ranks, panels, *, min_separation, keep_out, drawing, vi
     for r in range(nrank):
         which = ("1st", "2nd", "3rd")[r] if r < 3 else f"{r + 1}th"
         items.append((Line2D([], [], color=ARROW_COLOURS[r % len(ARROW_COLOURS)], lw=1.6),
-                      f"axis of the {which} sensor of a label" if nrank > 1 else "sensing axis (in-view part)"))
+                      (f"axis of the {which} sensor of a {'part' if view == 'board' else 'label'}" if nrank > 1
+                       else "sensing axis (in-view part)")))
     outs = np.concatenate([p.out for p in panels]) if panels else np.zeros(0)
     ring = {"ls": "", "marker": "o", "mfc": "none", "mec": "k", "mew": 1.3, "ms": 9}
     if np.any(outs > OUT_TOL):
