@@ -249,6 +249,54 @@ def test_board_view_draws_the_mounts_footprints_and_keep_outs():
     assert len(_by_gid(fig2.axes[0], "board-chip")) == len(top.chips) - 1
 
 
+def test_every_mount_takes_the_layout_in_its_drawing_hook():
+    """The drawing hook has one signature on every mount of the registry: drawing(layout, units) gives the same
+    view as drawing(); only the boards put the layout's parts (their chips) into the faces."""
+    from layout_opt.geometry.registry import MOUNT_CLASSES
+    from layout_opt.problem import DesignProblem
+
+    for cls in MOUNT_CLASSES:
+        for k, ex in enumerate(cls.examples()[-1:]):  # the last: a board with features on the plane
+            prob = DesignProblem(name=f"{cls.name}-{k}", **ex)
+            if cls.enumerated:
+                continue
+            piece = prob.subproblems()[0]
+            lay = piece.param.layout(piece.param.random(np.random.default_rng(k)))
+            with_layout, plain = prob.mounting.drawing(lay, prob.units), prob.mounting.drawing()
+            assert with_layout.view == plain.view and len(with_layout.faces) == len(plain.faces)
+            chips = [c for f in with_layout.faces for c in f.chips]
+            if getattr(prob.mounting, "board", None) is not None:
+                assert sorted(i for c in chips for i in c.sensors) == list(range(prob.n))
+            else:
+                assert not chips
+
+
+def test_a_stack_of_two_double_sided_boards_is_a_grid_one_column_per_board():
+    from layout_opt.geometry.board import Board, KeepOut, rectangle
+    from layout_opt.plots.optimize import layout_figure
+    from layout_opt.problem import DesignProblem
+
+    e = [tuple(map(float, v)) for v in np.eye(3)]
+    brd = Board(outline=rectangle((0, 0), (0.06, 0.04)), part_axes=(tuple(e),), orientations=(0, 90),
+                faces=("top", "bottom"), thickness=0.0016, footprint=(0.003, 0.003),
+                keep_outs=(KeepOut("rectangle", polygon=rectangle((-0.01, -0.012), (0.016, 0.008)), faces=("bottom",),
+                                   label="conn"),))
+    prob = DesignProblem(name="stack", n=24, size=0.03, units="triaxial", axes="aligned", model="6", mount="stack",
+                         spacing=0.02, board=brd)
+    piece = prob.subproblems()[0]
+    lay = piece.param.layout(piece.param.random(np.random.default_rng(1)))
+    fig = _strict(layout_figure, lay, mount=prob.mounting, units=prob.units)
+    panels = {ax.get_title().split("\n")[0]: ax.get_position() for ax in fig.axes}
+    lt, lb = panels["lower board, top face (z = -9.2 mm), seen from above"], \
+        panels["lower board, bottom face (z = -10.8 mm), seen from below (mirrored: y points down)"]
+    ut = panels["upper board, top face (z = +10.8 mm), seen from above"]
+    assert lt.x0 == pytest.approx(lb.x0) and lt.y0 > lb.y0  # a board's faces in one column, top face above
+    assert ut.x0 > lt.x0 and ut.y0 == pytest.approx(lt.y0)  # the boards side by side
+    assert "s = 20 mm apart" in fig._suptitle.get_text()
+    # the connector is on the bottom faces only
+    assert [len(_by_gid(ax, "board-keep_out")) for ax in fig.axes] == [0, 1, 0, 1]
+
+
 @pytest.fixture(scope="module")
 def board32():
     return _board_figure("board-triaxial-32")

@@ -985,8 +985,8 @@ class _Boarded:
         x0, x1, y0, y1 = brd.outline.bbox()
         ext = max(abs(x0), abs(x1), abs(y0), abs(y1), max(abs(lv.z) for lv in levels))
         return MountDrawing(lines=tuple(lines), points=_no_points(), extent=ext, view="board",
-                            faces=self.board_faces(view), board=view.sketch if view is not None else sketch(brd, levels),
-                            top_view=view)
+                            faces=self.board_faces(view),
+                            board=view.sketch if view is not None else sketch(brd, levels), top_view=view)
 
     def board_faces(self, view=None) -> tuple[BoardFace, ...]:
         """Every level as a :class:`BoardFace` (with the chips of ``view``, a :class:`~.board.TopView`)."""

@@ -459,7 +459,6 @@ def _board_view(layout, drawing, fig, *, min_separation, keep_out, arrow):
     circles; the axes and labels are drawn by :func:`_draw_parts`."""
     faces = drawing.faces
     pos = layout.positions
-    k = len(faces)
     # which face each sensor is on: the mount's chips where it gives them, else the nearest face plane
     face_of = np.full(len(pos), -1)
     for j, face in enumerate(faces):

@@ -44,8 +44,9 @@ def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount=None, m
 
 def starts_figure(result) -> Figure:
     """The objective value reached by every start (sorted), coloured by status; right: its distance to the
-    problem's bound (named by what it is: :meth:`~layout_opt.geometry.registry.Mount.bound_kind`) on a log scale (floored at 1e-16), or, for an objective without a bound (a weighted
-    objective with a term that has none), its distance to the best start.
+    problem's bound (named by what it is: :meth:`~layout_opt.geometry.registry.Mount.bound_kind`) on a log
+    scale (floored at 1e-16), or, for an objective without a bound (a weighted objective with a term that has
+    none), its distance to the best start.
 
     Starts without a finite feasible value (infeasible, failed) are never drawn as values: they are marked
     x in a strip labelled "no feasible value" below each panel. The bound line is always inside the
