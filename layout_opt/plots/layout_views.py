@@ -7,8 +7,10 @@ The mount's :class:`~layout_opt.geometry.registry.MountDrawing` names the view:
 * ``box``: the box (cube, or a housing whose sites lie on their bounding box) unfolded as a net, every face
   seen from outside; a point on an edge or a corner is drawn on one of its faces (the least crowded);
 * ``cylinder``: the lateral surface unrolled (arc length R phi to the right, z up), seen from outside;
-* ``board``: every face of the board seen from outside, side by side: outline, keep-outs, holes, chip
-  footprints;
+* ``board``: every face of the board seen from outside, side by side, in board coordinates (a face seen from
+  below is mirrored: y points down; a stack's boards side by side, a board's faces in one column when both
+  boards have two): outline, keep-outs, holes, each part's footprint and the separation circles, all from the
+  mount's :class:`~layout_opt.geometry.registry.BoardFace` data (no front or side views);
 * anything else: orthographic top, front and side views of the parts and the mount's lines, with the 3-D
   view as an inset (the fallback for a mount without a view of its own).
 
