@@ -183,8 +183,10 @@ def _grid_lines(grid: np.ndarray) -> tuple[np.ndarray, ...]:
 class Mount:
     """One kind of mount (abstract). Subclasses are frozen dataclasses holding the mount's parameters.
 
-    Class attributes
-    ----------------
+    The attributes listed are class attributes, set by each subclass.
+
+    Attributes
+    ----------
     name : str
         The problem file's ``mount:`` value.
     keys : tuple of str

@@ -47,7 +47,7 @@ Linear algebra used throughout: with z = (f, vec G) (12 numbers, vec column-majo
 linear in z, A_i = [u~_i, vec(u~_i r~_i^T)] . z, because u^T G r = vec(u r^T) . vec(G).
 
 First order (docs/math.md, verified in tests against Monte-Carlo)
-------------------------------------------------------------
+-----------------------------------------------------------------
 dA_i = du_i . s_i + u_i^T G dr_i + k_i (u_i . s_i) + b_i + O(2), du_i = alpha t1 + beta t2, so with
 per-angle variance v_t, per-component position variance v_r (uniform on +-d: d^2/3; normal: d^2)::
 
