@@ -415,5 +415,23 @@ def atomic_directory(path: str | Path, *, command: str = "layout-opt", force: bo
 
 
 def write_layout(path: str | Path, layout: Any) -> None:
-    """Write a :class:`~layout_opt.model.Layout` as a layout file, atomically."""
+    """Write a :class:`~layout_opt.model.Layout` as a layout file, atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        The YAML file to write (its directory is created); written to a temporary file beside it and
+        renamed over it, so a reader never sees half a file.
+    layout : Layout
+        N accelerometers: positions (N, 3) [m] and unit axes (N, 3) in the body frame, size a [m], names,
+        units and meta; written as :meth:`Layout.to_mapping` gives them.
+
+    Returns
+    -------
+    None
+
+    See Also
+    --------
+    layout_opt.export.write_exports : the CSV, ``.mat``, JSON, placement and HTML files written beside it.
+    """
     atomic_write_text(path, dump_yaml(layout.to_mapping()))

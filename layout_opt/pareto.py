@@ -348,6 +348,32 @@ def trace_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
     ``solver``: a registered solver (:data:`layout_opt.optimize.SOLVERS`) supporting constraints (a sweep
     over ``n`` or ``size`` has none); ``options`` its options.
     ``progress(done, total, what)`` is called after each point (anchor, weighted, epsilon, refinement).
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The mount, N, size a [m] and constraints; its objective is replaced by the two terms of ``spec``.
+    spec : FrontSpec
+        The two objectives (term names of :mod:`layout_opt.terms`, each in its own unit: GDOP indices
+        dimensionless, sensitivity terms [m/s^2], worst failure GDOP dimensionless), the number of
+        points, starts and seed.
+    setup : SensitivitySetup, optional
+        Needed when an objective is a sensitivity term.
+    options : dict, optional
+        Options of ``solver``.
+    extra_starts : tuple of Layout
+        Additional starts (positions (N, 3) [m], axes (N, 3)).
+    solver : str
+        A registered solver supporting constraints.
+    progress : callable, optional
+        ``progress(done, total, what)``.
+
+    Returns
+    -------
+    ParetoResult
+        ``points``: the non-dominated :class:`ParetoPoint` objects sorted by the first objective, each with
+        its layout, its two term values, indices, bound, solver status and the method (anchor, weighted,
+        epsilon) that found it; ``computed``: every point computed.
     """
     if spec.sweep:
         return sweep_front(problem, spec, setup=setup, options=options, solver=solver, progress=progress)
@@ -540,6 +566,28 @@ def sweep_front(problem: DesignProblem, spec: FrontSpec, *, setup=None, options:
     [(rad/s^2)^2], i.e. accelerometer noise ``noise_sigma`` amplified by w'GDOP / a plus the first-order
     installation error with the section's *fixed* position and axis errors (weights linear 0,
     angular 1); the reported term is its square root ``angular_error`` [rad/s^2].
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The mount, N, size a [m] and constraints.
+    spec : FrontSpec
+        ``sweep`` (``n`` or ``size``), its ``values`` (integers, or sizes a [m]), the term minimised,
+        starts, seed and ``noise_sigma`` [m/s^2].
+    setup : SensitivitySetup, optional
+        Needed for a sweep over ``size`` (the installation errors).
+    options : dict, optional
+        Options of ``solver``.
+    solver : str
+        A registered solver.
+    progress : callable, optional
+        ``progress(done, total, what)`` after each value.
+
+    Returns
+    -------
+    ParetoResult
+        One :class:`ParetoPoint` per value (design variable, term value), the non-dominated ones in
+        ``points``.
     """
     t_start = time.perf_counter()
     var = spec.sweep

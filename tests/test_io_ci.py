@@ -1,5 +1,6 @@
 """CI honesty: ``.ci/run`` stops on a failed install, runs the README's test command as written, and fails on
-a failing test, no tests, or slow tests that run out of their time budget.
+a failing test, no tests, a failed docs install, a docs build warning, or slow tests that run out of their
+time budget.
 
 ``.ci/run`` is run for real (bash) in a copy of the repository layout, with fake ``python3`` and ``ruff`` first
 on PATH that log their arguments and exit as told; nothing is installed or tested for real.
@@ -21,7 +22,9 @@ FAKE = """#!/usr/bin/env bash
 echo "$(basename "$0") $*" >> "$FAKE_LOG"
 if [ "$(basename "$0")" = ruff ]; then exit "${FAKE_RUFF_RC:-0}"; fi
 case "$*" in
+  "-m pip install -e .[docs]") exit "${FAKE_DOCS_PIP_RC:-0}" ;;
   "-m pip install"*) exit "${FAKE_PIP_RC:-0}" ;;
+  "-m sphinx"*) exit "${FAKE_SPHINX_RC:-0}" ;;
   *"-m slow"*) sleep "${FAKE_SLOW_SLEEP:-0}"; exit "${FAKE_SLOW_RC:-0}" ;;
   "-m pytest"*) exit "${FAKE_PYTEST_RC:-0}" ;;
 esac
@@ -69,11 +72,27 @@ def test_pytest_shows_skip_reasons():
     assert "-rs" in opts.strip("\"").split()
 
 
+def _docs_build(call: str) -> bool:
+    """The Sphinx build with warnings as errors, into a scratch directory (not the repository)."""
+    words = call.split()
+    return (words[:3] == ["python3", "-m", "sphinx"] and "-W" in words and words[-2] == "docs"
+            and not words[-1].startswith(("docs", ".")))
+
+
 def test_green_run_calls_everything_in_order(ci):
     rc, calls, _ = ci()
     assert rc == 0
-    assert calls == ["python3 -m pip install -e .[test]", "python3 -m pytest -q", "ruff check layout_opt tests",
-                     "python3 -m pytest -q -rs -p no:cacheprovider -m slow"]
+    assert calls[:4] == ["python3 -m pip install -e .[test]", "python3 -m pytest -q", "ruff check layout_opt tests",
+                         "python3 -m pip install -e .[docs]"]
+    assert _docs_build(calls[4]), calls[4]
+    assert calls[5:] == ["python3 -m pytest -q -rs -p no:cacheprovider -m slow"]
+
+
+def test_docs_install_failure_or_build_warning_fails_the_run(ci):
+    rc, calls, _ = ci(FAKE_DOCS_PIP_RC=1)
+    assert rc != 0 and calls[-1] == "python3 -m pip install -e .[docs]"  # no build after a failed install
+    rc, calls, _ = ci(FAKE_SPHINX_RC=2)
+    assert rc != 0 and _docs_build(calls[-1])  # a warning (-W) stops the run before the slow tests
 
 
 def test_failed_install_stops_the_run(ci):

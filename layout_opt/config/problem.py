@@ -386,6 +386,27 @@ def problem_from_mapping(data: dict[str, Any], *, file: str | None = None) -> tu
     """Validate a problem mapping; the problem and its solver section, or one-line InputError.
 
     Use :func:`load_problem_file` for the whole spec (reference layouts included).
+
+    Parameters
+    ----------
+    data : dict
+        The problem file's mapping (as ``yaml.safe_load`` returns it): ``name``, ``mount``, ``size`` a [m],
+        ``n``, ``objective``, the mount's keys (e.g. ``half_width`` [m]), ``constraints``, ``solver``, ...;
+        lengths in metres unless a key says otherwise (``*_mm``, ``*_deg``).
+    file : str, optional
+        The file the mapping came from; an :class:`~layout_opt.errors.InputError` names it with the key path.
+
+    Returns
+    -------
+    problem : DesignProblem
+        The frozen, validated problem (positions scaled by a inside: X = r / a).
+    solver : SolverSpec
+        The ``solver:`` section (name, starts, seed, workers, options).
+
+    Raises
+    ------
+    InputError
+        One line naming the file and the key path of the first invalid value.
     """
     problem, solver, _ = _build(data, file=file)
     return problem, solver

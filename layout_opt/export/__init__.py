@@ -569,7 +569,24 @@ def placement_text(layout: Layout, *, fmt: str = "md") -> str:
 
 # -- one door -----------------------------------------------------------------------------------------
 def export_content(layout: Layout, fmt: str, *, model: str | None = None, placement: str = "md") -> str | bytes:
-    """The export of ``layout`` in ``fmt`` (a key of :data:`FORMATS`): text, or bytes for ``mat``."""
+    """The export of ``layout`` in ``fmt`` (a key of :data:`FORMATS`): text, or bytes for ``mat``.
+
+    Parameters
+    ----------
+    layout : Layout
+        N accelerometers: positions (N, 3) [m], unit axes (N, 3).
+    fmt : {"csv", "mat", "json", "placement", "html"}
+        The format.
+    model : {"6", "9", "11", "12"}, optional
+        The decoder's model (``mat``, ``json``); default: the layout's design model, else 6.
+    placement : {"md", "csv"}
+        The placement table as Markdown or CSV (millimetres).
+
+    Returns
+    -------
+    str or bytes
+        The file's content (bytes for ``mat``).
+    """
     if fmt == "csv":
         return layout_csv_text(layout)
     if fmt == "json":
@@ -619,8 +636,20 @@ EXPORT_FILES = {"csv": "layout.csv", "mat": "layout.mat", "json": "layout.json",
 def write_exports(directory: str | Path, layout: Layout, model: str | None = None) -> list[Path]:
     """Write layout.csv, layout.mat, layout.json, placement.md and layout.html into ``directory``.
 
-    ``model`` is the design model (its decoder goes into the ``.mat`` and the JSON); None takes the
-    layout's recorded ``design_model``, else model 6 (the files say which). Returns the paths written.
+    Parameters
+    ----------
+    directory : str or Path
+        Where to write (created); each file is written atomically.
+    layout : Layout
+        N accelerometers: positions (N, 3) [m], unit axes (N, 3).
+    model : {"6", "9", "11", "12"}, optional
+        The design model (its decoder (k, N) goes into the ``.mat`` and the JSON); None takes the
+        layout's recorded ``design_model``, else model 6 (the files say which).
+
+    Returns
+    -------
+    list of Path
+        The paths written, in the order of :data:`EXPORT_FILES`.
     """
     d = Path(directory)
     out = []

@@ -173,7 +173,26 @@ def _misspecification(layout: Layout, model: str) -> float:
 
 
 def evaluate_model(layout: Layout, model: str, *, rtol: float = DEFAULT_RTOL) -> ModelReport:
-    """Rank, identifiability, validity and effective indices of ``layout`` under ``model``."""
+    """Rank, identifiability, validity and effective indices of ``layout`` under ``model``.
+
+    Parameters
+    ----------
+    layout : Layout
+        N accelerometers: positions (N, 3) [m], unit axes (N, 3), size a [m].
+    model : {"6", "9", "11", "12"}
+        The decoding model (docs/math.md, section 2): its k unknowns are (f, alpha) and its nuisance
+        rate terms.
+    rtol : float
+        Rank tolerance, as in :func:`evaluate`.
+
+    Returns
+    -------
+    ModelReport
+        Rank and redundancy N - k, per-unknown identifiability (k,), validity (the coefficients the model
+        assumes zero, relative to a), effective indices (dimensionless), the noise gains ``p_gain`` of f
+        (units of sigma) and ``w_gain`` of alpha (units of sigma / a), the nuisance singular values, the
+        misspecification and the reason when a quantity is undefined.
+    """
     spec = MODELS[str(model)]
     j = six_columns(layout)
     q = nuisance_columns(layout, spec.name)
@@ -227,7 +246,22 @@ def evaluate_model(layout: Layout, model: str, *, rtol: float = DEFAULT_RTOL) ->
 
 
 def evaluate(layout: Layout, *, rtol: float = DEFAULT_RTOL) -> Evaluation:
-    """The paper's indices and every model's report."""
+    """The paper's indices and every model's report.
+
+    Parameters
+    ----------
+    layout : Layout
+        N accelerometers: positions (N, 3) [m], unit axes (N, 3), size a [m] (the index scale).
+    rtol : float
+        Rank tolerance: a singular value counts when it exceeds ``rtol * max(1, s_max)`` (columns are
+        dimensionless, positions scaled by 1/a).
+
+    Returns
+    -------
+    Evaluation
+        ``paper``: the paper's six-column :class:`Indices` (p''GDOP, w''GDOP, GDOP; dimensionless, the
+        angular part per a); ``models``: one :class:`ModelReport` per decoding model "6", "9", "11", "12".
+    """
     paper = gdop_indices(six_columns(layout), rtol=rtol)
     models = {name: evaluate_model(layout, name, rtol=rtol) for name in MODELS}
     return Evaluation(layout=layout, paper=paper, models=models, rtol=rtol)

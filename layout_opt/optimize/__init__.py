@@ -83,6 +83,7 @@ def optimize(
     Parameters
     ----------
     problem : DesignProblem
+        The mount, N, size a [m], objective terms and constraints (positions enter as X = r / a).
     solver : str
         A key of :data:`SOLVERS` (``ipopt``, ``nlopt:LD_SLSQP``, ...).
     options : dict, optional
@@ -99,7 +100,9 @@ def optimize(
     Returns
     -------
     OptimizeResult
-        ``partial=True`` if interrupted by Ctrl-C (finished starts only).
+        The best layout (positions (N, 3) [m], unit axes (N, 3)), its objective value in the terms'
+        units, every start's result, the closed-form bound and the certificate; ``partial=True`` if
+        interrupted by Ctrl-C (finished starts only).
     """
     if starts < 1:
         raise ValueError(f"starts must be >= 1, got {starts}")

@@ -789,7 +789,9 @@ def failure_analysis(
     Parameters
     ----------
     layout : Layout
+        N accelerometers: positions (N, 3) [m], unit axes (N, 3).
     model : {"6", "9", "11", "12"}
+        The decoding model.
     k_max : int, optional
         Largest k examined. Default N - 6 ((f, alpha) need six readings) when the layout identifies
         (f, alpha), else N - (number of identifiable unknowns) when that is larger (0 when none is).
@@ -802,6 +804,8 @@ def failure_analysis(
         :func:`default_samples` (``max_patterns``, fewer at large N).
     rng : numpy.random.Generator, int or None
         Only used when sampling.
+    rtol : float
+        Rank tolerance of each reduced observation matrix (relative to its largest singular value).
     method : {"parity", "direct"}
         "parity" (default): the parity criterion and the Woodbury downdate, batched per k (module
         docstring); "direct": an SVD of every reduced H (the reference, slow).
@@ -811,6 +815,9 @@ def failure_analysis(
     Returns
     -------
     FailureAnalysis
+        One :class:`FailureCount` per k: the patterns evaluated (all, or sampled), how many leave every
+        identified unknown (and how many leave (f, alpha)) identifiable, and the worst and mean effective
+        GDOP (dimensionless) over the solvable patterns with the worst pattern's failed sensors.
     """
     spec = _spec(model)
     _check_method(method)

@@ -321,8 +321,18 @@ def simulate_fdi(
 
     Parameters
     ----------
+    layout : Layout
+        N accelerometers: positions (N, 3) [m], unit axes (N, 3).
+    model : {"6", "9", "11", "12"}
+        The decoding model of the parity test.
+    kind : {"bias", "step"}
+        A constant bias from the start, or a step at a random onset.
     fault : float, optional
         Fault size [m/s^2]; default 6 sigma.
+    sigma : float
+        Reading noise standard deviation [m/s^2].
+    false_alarm : float
+        False-alarm probability per run that sets the chi-square threshold of the test.
     motion : Motion or motion states, optional
         The excitation (default ``Motion()``); see :func:`motion_arrays` (the sensitivity module's
         ``MotionStates`` work too, and then fix the number of samples).
@@ -330,6 +340,16 @@ def simulate_fdi(
         Runs per faulty sensor (and fault-free runs), samples per run.
     rng : Generator, int or None
         Noise and step onsets.
+    rtol : float
+        Rank tolerance of the observation matrix.
+
+    Returns
+    -------
+    FaultSimulation
+        The chi-square threshold and its degrees of freedom, the false-alarm rate of the fault-free runs,
+        per faulty sensor (N,) the detection, isolation and group-isolation rates and the first-alarm delay
+        [samples], and the RMS errors of f [m/s^2] and alpha [rad/s^2] healthy, faulty and after
+        reconfiguration.
     """
     spec = _spec(model)
     if kind not in ("bias", "step"):

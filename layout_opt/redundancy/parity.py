@@ -141,7 +141,27 @@ def parity_analysis(
     detect_tol: float = DETECT_TOL,
     isolate_tol: float = ISOLATE_TOL,
 ) -> ParityAnalysis:
-    """Parity space, detectability and isolability of single faults of ``layout`` under ``model``."""
+    """Parity space, detectability and isolability of single faults of ``layout`` under ``model``.
+
+    Parameters
+    ----------
+    layout : Layout
+        N accelerometers: positions (N, 3) [m], unit axes (N, 3).
+    model : {"6", "9", "11", "12"}
+        The decoding model whose observation matrix H (N, k) defines the parity space.
+    rtol : float
+        Rank tolerance of H (relative to its largest singular value, at least 1).
+    detect_tol, isolate_tol : float
+        In (0, 1): a fault of sensor i is detectable when its parity vector has norm |v_i| > detect_tol,
+        and faults i, j are isolable when |cos| of the angle between v_i and v_j < 1 - isolate_tol.
+
+    Returns
+    -------
+    ParityAnalysis
+        Rank of H, parity basis V (N, N - rank), projector P (N, N), parity norms |v_i| (N,), cosines
+        (N, N), the detectable sensors, the groups of sensors whose faults cannot be told apart and the
+        smallest angle between parity vectors [deg].
+    """
     spec = _spec(model)
     if not (0 < detect_tol < 1 and 0 < isolate_tol < 1):
         raise ValueError(f"tolerances must lie in (0, 1), got detect_tol={detect_tol}, "

@@ -285,6 +285,42 @@ def analyse(layout: Layout, model: str, *, fdi: bool = False, seed: int = 0, tri
     bias and step simulations; ``samples`` is the FDI's samples per run, ``pattern_samples`` the failure
     patterns drawn per sampled k (see :func:`~layout_opt.redundancy.failure_analysis`, as ``k_max`` and
     ``progress``).
+
+    Parameters
+    ----------
+    layout : Layout
+        N accelerometers: positions (N, 3) [m], unit axes (N, 3).
+    model : {"6", "9", "11", "12"}
+        The decoding model.
+    fdi : bool
+        Also simulate detection and isolation of bias and step faults.
+    seed : int
+        Seeds the pattern sampling and the simulations.
+    trials, samples : int
+        FDI runs per faulty sensor and samples per run.
+    sigma : float
+        Reading noise [m/s^2].
+    fault : float
+        Fault size in units of sigma.
+    false_alarm : float
+        False-alarm probability of the parity test.
+    max_patterns : int
+        Enumerate all C(N, k) failure patterns up to this many; beyond, sample.
+    motion : str
+        The FDI excitation (:data:`MOTIONS`).
+    k_max : int, optional
+        Largest number of failures examined.
+    pattern_samples : int, optional
+        Patterns drawn per sampled k.
+    progress : callable, optional
+        ``progress(k, k_max, evaluated, exact)``.
+
+    Returns
+    -------
+    report : dict
+        Plain data (:func:`report_dict`): parity, failures and, with ``fdi``, the simulations.
+    parity : ParityAnalysis
+        The parity analysis the report was built from.
     """
     par = parity_analysis(layout, model)
     fa = failure_analysis(layout, model, max_patterns=max_patterns, samples=pattern_samples, rng=seed,

@@ -75,7 +75,28 @@ def _reading_variance(layout: Layout, errors: ErrorModel, states: MotionStates) 
 
 
 def first_order(layout: Layout, model: str, errors: ErrorModel, states: MotionStates) -> FirstOrderResult:
-    """First-order expected squared estimate errors (module docstring), averaged over ``states``."""
+    """First-order expected squared estimate errors (module docstring), averaged over ``states``.
+
+    Parameters
+    ----------
+    layout : Layout
+        N accelerometers: positions (N, 3) [m], unit axes (N, 3).
+    model : {"6", "9", "11", "12"}
+        The decoding model whose least-squares decoder estimates (f, alpha).
+    errors : ErrorModel
+        The installation errors: axis misalignment [rad], position error [m], scale factor [1], bias
+        [m/s^2], each with its distribution.
+    states : MotionStates
+        S motion states: specific force (S, 3) [m/s^2], angular rate (S, 3) [rad/s], angular
+        acceleration (S, 3) [rad/s^2].
+
+    Returns
+    -------
+    FirstOrderResult
+        ``mse_linear`` E|e_f|^2 [m^2/s^4] and ``mse_angular`` E|e_alpha|^2 [rad^2/s^4] to first order in
+        the errors, means over the S states; per-component errors, the reading variances (N,) [m^2/s^4]
+        and the misspecification (bias) parts.
+    """
     d6 = _decoder6(layout, model)
     w = _reading_variance(layout, errors, states)  # (S, N)
     comp = (w @ (d6**2).T).mean(axis=0)  # sum_i D_ji^2 E[dA_i^2], mean over states

@@ -151,7 +151,9 @@ def monte_carlo(layout: Layout, model: str, errors: ErrorModel, states: MotionSt
     Parameters
     ----------
     layout, model, errors, states
-        The nominal array, the decoding model ("6", "9", "11", "12"), the error model, the motion states.
+        The nominal array (positions (N, 3) [m], unit axes (N, 3)), the decoding model ("6", "9", "11",
+        "12"), the error model (misalignment [rad], position [m], scale [1], bias [m/s^2]) and the S motion
+        states (specific force [m/s^2], angular rate [rad/s], angular acceleration [rad/s^2], each (S, 3)).
     samples : int
         K realisations of the installation errors (each used for all states).
     rng : numpy.random.Generator or int or None
@@ -163,8 +165,8 @@ def monte_carlo(layout: Layout, model: str, errors: ErrorModel, states: MotionSt
     Returns
     -------
     MonteCarloResult
-        Means over samples and states of |e_f|^2 and |e_alpha|^2 with standard errors computed from
-        the K per-sample state means (samples are independent; states are not).
+        Means over samples and states of |e_f|^2 [m^2/s^4] and |e_alpha|^2 [rad^2/s^4] with standard
+        errors computed from the K per-sample state means (samples are independent; states are not).
     """
     samples = int(samples)
     if samples < 2:

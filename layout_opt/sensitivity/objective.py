@@ -47,6 +47,24 @@ def sensitivity_function(n: int, size: float, model: str | None, spec, *, ridge:
     ``spec`` is a :class:`~layout_opt.sensitivity.SensitivitySetup` (or anything with ``to_setup()``, e.g.
     the YAML spec); ``model=None`` takes the setup's model.
 
+    Parameters
+    ----------
+    n : int
+        Number of accelerometers N.
+    size : float
+        The size a [m] (angular errors are reported as a^2 E|e_alpha|^2).
+    model : {"6", "9", "11", "12"} or None
+        The decoding model; None takes the setup's.
+    spec : SensitivitySetup
+        Error model, motion states, method and weights.
+    ridge : float
+        Regularisation of the nuisance block (dimensionless, 0 for none).
+
+    Returns
+    -------
+    casadi.Function
+        ``f(positions (N, 3) [m], axes (N, 3)) -> (mse_linear, mse_angular_a2)``, both [m^2/s^4].
+
     method "analytic": the first-order closed form with state moments Z, Gamma (module docstring),
     including the misspecification bias tr(L Z L^T), L = D6 (R - K) - E.
     method "saa": the exact perturbed readings for ``saa_samples`` fixed draws (common random numbers
@@ -155,6 +173,24 @@ def sensitivity_objective(n: int, size: float, model: str | None, spec, *, ridge
     The weights (w_l, w_a) are the setup's ``weights`` (YAML ``sensitivity.objective.weights``); its
     square root is a combined RMS in m/s^2 (the angular part as the tangential acceleration error at
     radius a). Built on :func:`sensitivity_function` (same method, same exact derivatives).
+
+    Parameters
+    ----------
+    n : int
+        Number of accelerometers N.
+    size : float
+        The size a [m].
+    model : {"6", "9", "11", "12"} or None
+        The decoding model; None takes the setup's.
+    spec : SensitivitySetup
+        Error model, motion states, method and the weights (w_l, w_a) [1].
+    ridge : float
+        Regularisation of the nuisance block, as in :func:`sensitivity_function`.
+
+    Returns
+    -------
+    casadi.Function
+        ``f(positions (N, 3) [m], axes (N, 3)) -> scalar`` [m^2/s^4].
     """
     import casadi as ca
 
