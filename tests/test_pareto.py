@@ -122,6 +122,16 @@ def test_cli_messages(tmp_path, capsys):
     assert "expected a pareto: section" in capsys.readouterr().err
 
 
+def _assert_layouts_with_exports_as_committed(out: Path, name: str, points: int) -> None:
+    """Each point's layout file with its five exports beside it, the same set of files as committed, each export
+    what the command's writer makes of the file (tests/test_export_results.py: the committed ones too)."""
+    from layout_opt.tools.refresh_exports import stale
+
+    names = sorted(p.name for p in (out / "layouts").iterdir())
+    assert names == sorted(p.name for p in (RESULTS / name / "layouts").iterdir())
+    assert len(names) == 6 * points and stale(out) == []
+
+
 def _read_csv(path):
     with open(path, newline="") as fh:
         return list(csv.DictReader(fh))
@@ -134,6 +144,7 @@ def test_committed_cheap_fronts_regenerate(name, tmp_path, capsys):
     capsys.readouterr()
     fresh, committed = _read_csv(out / "front.csv"), _read_csv(RESULTS / name / "front.csv")
     assert len(fresh) == len(committed)
+    _assert_layouts_with_exports_as_committed(out, name, len(fresh))
     assert list(fresh[0]) == list(committed[0])
     for a, b in zip(fresh, committed, strict=True):
         for k in a:
@@ -154,6 +165,7 @@ def test_committed_fronts_regenerate_slow(name, tmp_path, capsys):
     capsys.readouterr()
     fresh, committed = _read_csv(out / "front.csv"), _read_csv(RESULTS / name / "front.csv")
     assert len(fresh) == len(committed)
+    _assert_layouts_with_exports_as_committed(out, name, len(fresh))
     for a, b in zip(fresh, committed, strict=True):
         for k in a:
             try:

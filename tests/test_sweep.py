@@ -116,6 +116,12 @@ def test_committed_design_card_sweep_is_what_the_command_writes(tmp_path):
         return rows
 
     assert strip(out / "table.csv") == strip(committed / "table.csv")
+    # every layout with its exports beside it (layout_opt.cli.export.exports_beside), as committed
+    names = sorted(p.name for p in (out / "layouts").iterdir())
+    assert names == sorted(p.name for p in (committed / "layouts").iterdir())
+    from layout_opt.tools.refresh_exports import stale
+
+    assert stale(out) == []
 
 
 def test_no_five_point_spherical_2_design_numerically():

@@ -14,7 +14,8 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, dump_json, dump_yaml
+from ..io import atomic_directory, atomic_write_text, dump_json
+from .export import write_layout_and_exports
 
 HELP = ("estimation-aware design study: crb_worst optima of N = 12 single free axes vs omega0, against the GDOP-"
         "optimal family and reference layouts; omega_index maps; blind layouts of the design card")
@@ -67,7 +68,8 @@ def run(args: argparse.Namespace) -> int:
     write_study(out, data)
     br = data["transition"]["bracket"]
     print(f"crb study: {len(data['rows'])} omega0 values in {data['time_s']:.0f} s; the optimum leaves the "
-          f"GDOP-optimal family below omega0 in {br if br else 'no bracket (no change on the grid)'}; written: {out}/")
+          f"GDOP-optimal family below omega0 in {br if br else 'no bracket (no change on the grid)'}; written: {out}/ "
+          f"(layouts/NAME.yaml with its exports NAME.csv, .mat, .json, .placement.md, .html)")
     return 0
 
 
@@ -195,7 +197,7 @@ def write_study(out: Path, data: dict) -> None:
             atomic_write_text(tmp / "blind.md", blind_md(data))
         (tmp / "layouts").mkdir()
         for name, lay in data["layouts"].items():
-            atomic_write_text(tmp / "layouts" / f"{name}.yaml", dump_yaml(lay.to_mapping()))
+            write_layout_and_exports(tmp / "layouts" / f"{name}.yaml", lay)
         save_figure(crb_vs_omega_figure(data), tmp / "crb_vs_omega.png")
         if "maps" in data:
             titles = dict(MAP_TITLES)

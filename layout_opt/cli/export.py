@@ -16,6 +16,7 @@ from pathlib import Path
 from ..config.layout_file import load_layout
 from ..errors import InputError
 from ..export import FORMATS, export_content, write_export_file, write_exports
+from ..io import write_layout
 from ..model import MODELS
 
 HELP = "export a layout as CSV, MATLAB .mat, JSON, a placement table in mm, or an interactive 3-D HTML view"
@@ -61,3 +62,36 @@ def run(args: argparse.Namespace) -> int:
         return 0
     sys.stdout.write(content)
     return 0
+
+
+def exports_beside(path: str | Path, model: str | None = None) -> list[Path]:
+    """Write the exports of the layout file ``path`` beside it (:func:`layout_opt.export.export_names` of its
+    stem): what every command that writes a layout file does, and what
+    ``python -m layout_opt.tools.refresh_exports`` does for the committed results.
+
+    The exports are made from the layout as the file reads back (its numbers as written), so a file and its
+    exports always agree and a refresh of committed results reproduces the command's files byte for byte.
+
+    Parameters
+    ----------
+    path : str or Path
+        A layout YAML ``<stem>.yaml``.
+    model : {"6", "9", "11", "12"}, optional
+        The design model of the decoder in the ``.mat`` and JSON exports; None takes the layout's recorded
+        ``design_model``, else model 6 (the files say which).
+
+    Returns
+    -------
+    list of Path
+        The export paths, in the order of :data:`layout_opt.export.EXPORT_FILES`.
+    """
+    p = Path(path)
+    return write_exports(p.parent, load_layout(p), model, stem=p.stem)
+
+
+def write_layout_and_exports(path: str | Path, layout, model: str | None = None) -> list[Path]:
+    """Write the layout file ``path`` (:func:`layout_opt.io.write_layout`) and its exports beside it
+    (:func:`exports_beside`); returns ``path`` and the export paths."""
+    p = Path(path)
+    write_layout(p, layout)
+    return [p, *exports_beside(p, model)]

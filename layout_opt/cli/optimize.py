@@ -12,9 +12,11 @@ from ..config.common import check_workers
 from ..config.layout_file import load_layout
 from ..config.problem import load_problem_file
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path, write_layout
+from ..export import EXPORT_FILES
+from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path
 from ..optimize import optimize, stationarity
 from ..optimize.serialize import result_dict, stationarity_dict
+from .export import write_layout_and_exports
 from .progress import Progress
 
 HELP = "optimise a layout for a problem YAML (multi-start, exact derivatives) and certify it"
@@ -120,7 +122,7 @@ def _write(out: Path, result, data: dict, *, force: bool = False) -> None:
         tmp = Path(tmp)
         atomic_write_text(tmp / "result.json", dump_json(data))
         if result.best_layout is not None:
-            write_layout(tmp / "layout.yaml", result.best_layout)
+            write_layout_and_exports(tmp / "layout.yaml", result.best_layout)  # records design_model
             how = (f"exact enumeration of {result.facts.get('selections_evaluated')} selections"
                    if result.problem.mounting.enumerated else f"best of {len(result.starts)} starts")
             title = (f"{result.problem.name}: {how}, "
@@ -201,7 +203,9 @@ def _summary(result, data: dict, out: Path) -> str:
                              f"{cone['achieved_deg']:.4f} deg{bad}")
     for note in result.notes:
         lines.append(f"note: {note}")
-    lines.append(f"written: {out}/result.json, layout.yaml, layout.png, starts.png")
+    exports = ", ".join(EXPORT_FILES.values())
+    lines.append(f"written: {out}/result.json, layout.yaml, {exports}, layout.png, starts.png" if result.best_layout
+                 is not None else f"written: {out}/result.json, starts.png")
     return "\n".join(lines)
 
 

@@ -17,10 +17,11 @@ from pathlib import Path
 from ..config.layout_file import load_layout
 from ..config.pareto import load_pareto_problem
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, write_layout
+from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json
 from ..model import lower_bounds
 from ..pareto import ParetoResult, trace_front
 from ..studies.pareto_front import front_csv, front_data, summary_text
+from .export import write_layout_and_exports
 from .progress import Progress
 
 HELP = "trace a Pareto front of two objectives (epsilon constraint, warm starts, multi-start)"
@@ -92,7 +93,8 @@ def write_front(out: Path, result: ParetoResult, data: dict, *, force: bool = Fa
     with atomic_directory(out, command="pareto", force=force) as tmp:
         tmp = Path(tmp)
         for k, p in enumerate(result.points):
-            write_layout(tmp / "layouts" / f"point_{k:02d}.yaml", p.layout.replace(name=f"{prob.name}-point-{k:02d}"))
+            write_layout_and_exports(tmp / "layouts" / f"point_{k:02d}.yaml",
+                                     p.layout.replace(name=f"{prob.name}-point-{k:02d}"), prob.model)
         atomic_write_text(tmp / "front.json", dump_json(data))
         atomic_write_text(tmp / "front.csv", front_csv(data))
         refs = [r for r in data["references"] if r.get("indices")]

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, dump_yaml
+from .export import exports_beside
 from .progress import Progress
 
 HELP = "run a sweep of problems (e.g. N = 9..18 per mount/units) and tabulate best indices, bounds, certificates"
@@ -42,7 +43,8 @@ def run(args: argparse.Namespace) -> int:
     write_sweep(out, result, force=args.force)
     n_cert = sum(r.certified for r in result.rows)
     print(f"sweep {result.name}: {len(result.rows)} problems in {result.time_s:.1f} s ({result.executor}); "
-          f"{n_cert} certified global optima; written: {out}/table.csv, table.md, gdop_vs_n.png, sweep.json")
+          f"{n_cert} certified global optima; written: {out}/table.csv, table.md, gdop_vs_n.png, sweep.json, "
+          f"layouts/ (NAME.yaml and its exports NAME.csv, .mat, .json, .placement.md, .html)")
     return 0
 
 
@@ -63,6 +65,7 @@ def write_sweep(out: Path, result, *, force: bool = False) -> None:
             if lay is not None:
                 (tmp / "layouts").mkdir(exist_ok=True)
                 atomic_write_text(tmp / "layouts" / f"{r.name}.yaml", dump_yaml(lay))
+                exports_beside(tmp / "layouts" / f"{r.name}.yaml", r.model)
         data = {"name": result.name, "description": result.description, "workers": result.workers,
                 "executor": result.executor, "time_s": result.time_s, "rows": rows}
         atomic_write_text(tmp / "sweep.json", dump_json(data))

@@ -60,7 +60,10 @@ __all__ = [
     "placement_text",
     "export_content",
     "write_export_file",
+    "EXPORT_FILES",
+    "export_names",
     "write_exports",
+    "stale_exports",
 ]
 
 #: the formats of ``layout-opt export`` and their file suffixes
@@ -466,9 +469,19 @@ def layout_mat_bytes(layout: Layout, *, model: str | None = None) -> bytes:
     """The ``.mat`` file (MATLAB 5 format, ``scipy.io.savemat``) of :func:`layout_mat_dict`."""
     from scipy.io import savemat
 
+    from .. import __version__
+
     buf = _stdio.BytesIO()
     savemat(buf, layout_mat_dict(layout, model=model), do_compression=True, oned_as="column")
-    return buf.getvalue()
+    data = bytearray(buf.getvalue())
+    # The 116-byte descriptive text of the MAT header carries savemat's creation time; a fixed text instead
+    # makes the file a function of the layout (committed exports stay byte-identical when regenerated).
+    text = f"MATLAB 5.0 MAT-file, Platform: posix, Created by: layout-opt {__version__}".encode("ascii")
+    data[:_MAT_TEXT] = text.ljust(_MAT_TEXT, b" ")
+    return bytes(data)
+
+
+_MAT_TEXT = 116  # bytes of descriptive text at the start of a MATLAB 5 file (then subsystem offset, version)
 
 
 # -- placement table ----------------------------------------------------------------------------------
@@ -633,7 +646,37 @@ EXPORT_FILES = {"csv": "layout.csv", "mat": "layout.mat", "json": "layout.json",
                 "html": "layout.html"}
 
 
-def write_exports(directory: str | Path, layout: Layout, model: str | None = None) -> list[Path]:
+def export_names(stem: str = "layout") -> dict[str, str]:
+    """The export file names beside a layout file ``<stem>.yaml``, by format.
+
+    ``layout`` (a result directory's layout.yaml) gives :data:`EXPORT_FILES`; any other stem (a front's
+    ``point_03``, a sweep's ``design-card-cube-n14``) gives ``<stem>.csv``, ``<stem>.mat``,
+    ``<stem>.json``, ``<stem>.placement.md`` and ``<stem>.html``.
+    """
+    if stem == "layout":
+        return dict(EXPORT_FILES)
+    return {fmt: f"{stem}.placement.md" if fmt == "placement" else f"{stem}{FORMATS[fmt]}" for fmt in EXPORT_FILES}
+
+
+def stale_exports(path: str | Path, layout: Layout, model: str | None = None) -> list[str]:
+    """The export files beside the layout file ``path`` that are missing or differ from what
+    :func:`write_exports` writes for ``layout`` (byte for byte); [] when all are up to date.
+
+    ``layout`` is the layout as the file reads back (:func:`layout_opt.config.layout_file.load_layout`),
+    which is what the writers export (:func:`layout_opt.cli.export.exports_beside`)."""
+    p = Path(path)
+    out = []
+    for fmt, name in export_names(p.stem).items():
+        content = export_content(layout, fmt, model=model)
+        data = content.encode("utf-8") if isinstance(content, str) else content
+        f = p.parent / name
+        if not f.is_file() or f.read_bytes() != data:
+            out.append(name)
+    return out
+
+
+def write_exports(directory: str | Path, layout: Layout, model: str | None = None, *,
+                  stem: str = "layout") -> list[Path]:
     """Write layout.csv, layout.mat, layout.json, placement.md and layout.html into ``directory``.
 
     Parameters
@@ -645,6 +688,9 @@ def write_exports(directory: str | Path, layout: Layout, model: str | None = Non
     model : {"6", "9", "11", "12"}, optional
         The design model (its decoder (k, N) goes into the ``.mat`` and the JSON); None takes the
         layout's recorded ``design_model``, else model 6 (the files say which).
+    stem : str
+        The stem of the layout file they stand beside (:func:`export_names`); other stems than ``layout``
+        give ``<stem>.csv``, ... .
 
     Returns
     -------
@@ -653,6 +699,6 @@ def write_exports(directory: str | Path, layout: Layout, model: str | None = Non
     """
     d = Path(directory)
     out = []
-    for fmt, name in EXPORT_FILES.items():
+    for fmt, name in export_names(stem).items():
         out.append(write_export_file(d / name, export_content(layout, fmt, model=model)))
     return out

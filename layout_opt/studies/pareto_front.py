@@ -123,5 +123,6 @@ def summary_text(data: dict, out: str | Path) -> str:
         if r.get("indices"):
             lines.append(f"reference {r['name']} ({r['status']}): " + ", ".join(
                 f"{c} {r[c]:.6g}" for c in cols if r.get(c) is not None))
-    lines.append(f"written: {out}/front.csv, front.json, front.png, gallery.png, layouts/")
+    lines.append(f"written: {out}/front.csv, front.json, front.png, gallery.png, layouts/ (point_XX.yaml and its "
+                 f"exports point_XX.csv, .mat, .json, .placement.md, .html)")
     return "\n".join(lines)
