@@ -88,8 +88,9 @@ def run(args: argparse.Namespace) -> int:
             atomic_write_text(tmp / name, text)
         figures = [] if args.no_figures else write_figures(tmp, layouts)
         atomic_write_text(tmp / "README.md", _readme(sorted(files), figures))
-    print(f"wrote {len(files) + len(figures) + 1} files to {out}/")
-    for name in sorted(files) + figures:
+    listed = [*sorted(files), *figures, "README.md"]  # every file written (the manifest aside)
+    print(f"wrote {len(listed)} files to {out}/")
+    for name in listed:
         print(f"  {name}")
     n_err = len(summary["errata"])
     print(f"Table II: {sum(t['matches_print'] for t in t2)}/{len(t2)} rows match the print; "
