@@ -34,7 +34,7 @@ import shlex
 import sys
 import tempfile
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -51,7 +51,7 @@ class Sample:
     repository root returning the block's text instead; ``keep``: for an excerpt of a command's output, the
     0-based line ranges ``(start, stop)`` kept (every gap becomes a ``...`` line); ``writes``: the result
     directories (relative to the scratch directory) the command writes; ``slow``: a long run (its test is
-    marked slow).
+    marked slow); ``what``: where a sample without a command comes from.
     """
 
     name: str
@@ -61,7 +61,6 @@ class Sample:
     writes: tuple[str, ...] = ()
     slow: bool = False
     what: str = ""
-    extra: dict = field(default_factory=dict)
 
 
 # -- excerpts -----------------------------------------------------------------------------------------------
