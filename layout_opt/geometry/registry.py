@@ -244,8 +244,10 @@ def _unit_size_of(board: Board, layout: Layout) -> int:
 class Mount:
     """One kind of mount (abstract). Subclasses are frozen dataclasses holding the mount's parameters.
 
-    Class attributes
-    ----------------
+    The attributes listed are class attributes, set by each subclass.
+
+    Attributes
+    ----------
     name : str
         The problem file's ``mount:`` value.
     keys : tuple of str
