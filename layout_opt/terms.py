@@ -10,7 +10,10 @@ entry of :data:`TERMS` states, once:
   smoothed term, the exact value: e.g. the true maximum, not the log-sum-exp surrogate);
 * ``bound(n, rho, units)``: a closed-form lower bound of the reported term for N sensing axes with
   every |r_i| <= rho a (None where no closed form is known: such a term is never certified);
-* its unit, label, description, the models it is defined for, and what else it needs.
+* its unit, label, description, the models it is defined for, and what else it needs;
+* ``worst_over_directions``: the term is a worst case over the directions of omega, smoothed for the
+  solver over a finite direction set; a front door that optimises it runs the exchange loop
+  (:mod:`layout_opt.optimize.worst_case`) so that the reported optimum is the true worst case.
 
 The problem-file vocabulary (``objective``, ``constraints[].index``), the pareto objectives and the
 reports are derived from this table: adding a term is one entry here plus its contract test
@@ -28,7 +31,8 @@ import numpy as np
 
 from .model import MODELS, evaluate_model, kernel, lower_bounds
 
-__all__ = ["Term", "TermContext", "TERMS", "INDEX_TERMS", "term", "term_names", "available", "term_values"]
+__all__ = ["Term", "TermContext", "TERMS", "INDEX_TERMS", "WORST_CASE_TERMS", "term", "term_names", "available",
+           "term_values"]
 
 
 @dataclass(frozen=True)
@@ -75,6 +79,7 @@ class Term:
     needs_sensitivity: bool = False
     needs_redundancy: bool = False
     needs_crb: bool = False
+    worst_over_directions: bool = False  # smoothed max over a direction set: optimise with the exchange loop
     index: bool = False  # one of the three GDOP indices (compiled together from the Schur complement)
 
     def unavailable(self, ctx: TermContext) -> str | None:
@@ -242,16 +247,17 @@ TERMS: dict[str, Term] = {
                       "and omega from one sample); optimised through a smoothed maximum over the section's direction "
                       "set, reported as the true worst case (grid + refinement); infinite for a layout blind to "
                       "some rotation", _crb_symbolic("crb_worst"), _crb_value("crb_worst"), None,
-                      models=_CRB_MODELS, needs_crb=True),
+                      models=_CRB_MODELS, needs_crb=True, worst_over_directions=True),
     "crb_f_alpha_worst": Term("crb_f_alpha_worst", "worst-case tau_f_alpha over the directions of omega", "1",
                               "max over directions d of tau_f_alpha = (tr CRB_f + a^2 tr CRB_alpha) / sigma^2 at omega "
                               "= omega0 d: the (f, alpha) noise gain with omega estimated too (GDOP^2 when omega is "
                               "known); smoothed for the solver, reported as the true worst case",
                               _crb_symbolic("crb_f_alpha_worst"), _crb_value("crb_f_alpha_worst"), _crb_f_alpha_bound,
-                              models=_CRB_MODELS, needs_crb=True),
+                              models=_CRB_MODELS, needs_crb=True, worst_over_directions=True),
 }
 
 INDEX_TERMS = tuple(k for k, t in TERMS.items() if t.index)
+WORST_CASE_TERMS = tuple(k for k, t in TERMS.items() if t.worst_over_directions)
 
 
 def term(name: str) -> Term:

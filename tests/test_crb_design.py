@@ -130,7 +130,10 @@ def test_problem_file_with_a_crb_section(tmp_path):
     ({"directions": 0}, "p.yaml: crb.directions: input should be greater than or equal to 1, got 0"),
     ({"smoothing": "max"}, "p.yaml: crb.smoothing: expected one of 'mean' or 'lse', got 'max'"),
     ({"omega0": 1}, "p.yaml: crb.omega0: unknown key (allowed: omega, sigma, weights, directions, beta, smoothing, "
-                    "extra_directions, check_directions)"),
+                    "extra_directions, check_directions, exchange_tol, exchange_rounds)"),
+    ({"exchange_tol": 0}, "p.yaml: crb.exchange_tol: expected a positive finite number (relative tolerance of the "
+                          "exchange loop), got 0"),
+    ({"exchange_rounds": -1}, "p.yaml: crb.exchange_rounds: input should be greater than or equal to 0, got -1"),
 ])
 def test_crb_section_errors_are_one_line_with_the_key_path(crb, message):
     base = {"name": "t", "n": 12, "size": 0.035, "units": "single", "axes": "free", "objective": "crb_worst",

@@ -1,4 +1,12 @@
-"""``layout-opt optimize PROBLEM.yaml``: multi-start design optimisation, results written atomically."""
+"""``layout-opt optimize PROBLEM.yaml``: multi-start design optimisation, results written atomically.
+
+When the objective or a constraint holds a worst case over the directions of omega (a registry term with
+``worst_over_directions``: ``crb_worst``, ``crb_f_alpha_worst``), the best start is then refined by the
+exchange loop (:func:`layout_opt.optimize.worst_case.refine_worst_case`, the ``crb:`` section's
+``exchange_tol`` / ``exchange_rounds``) and re-checked over another direction grid
+(:func:`~layout_opt.optimize.worst_case.recheck`); result.json's ``worst_case`` object records the true
+worst case, the re-check and every round.
+"""
 
 from __future__ import annotations
 
@@ -15,6 +23,7 @@ from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path, write_layout
 from ..optimize import optimize, stationarity
 from ..optimize.serialize import result_dict, stationarity_dict
+from ..optimize.worst_case import needs_exchange
 from .progress import Progress
 
 HELP = "optimise a layout for a problem YAML (multi-start, exact derivatives) and certify it"
@@ -96,9 +105,14 @@ def run(args: argparse.Namespace) -> int:
                           progress=bar)
     finally:
         bar.close()
+    worst = None
+    if needs_exchange(problem) and result.best is not None and not result.partial:
+        result, worst = _exchange(problem, result, name, options, seed, quiet=args.quiet)
     if result.best_layout is not None:  # the layout file records the model it was designed for
         result = dataclasses.replace(result, best_layout=result.best_layout.with_meta(design_model=problem.model))
     data = result_dict(result, references=references)
+    if worst is not None:
+        data["worst_case"] = worst
     written = partial_path(out) if result.partial else out  # a partial result never replaces a complete one
     _write(written, result, data, force=args.force)
     if args.json:
@@ -110,6 +124,26 @@ def run(args: argparse.Namespace) -> int:
               f"{out} left as it was", file=sys.stderr)
         return 130
     return 0 if result.best is not None else 1
+
+
+def _exchange(problem, result, solver: str, options: dict, seed: int, *, quiet: bool):
+    """The exchange loop from the multi-start's best start, then the re-check: (refined result, report).
+
+    An interrupt during the loop keeps the multi-start's result, marked partial (not refined)."""
+    from ..optimize.worst_case import refine_worst_case, refined_result
+
+    spec = problem.crb_spec
+    if not quiet:
+        print(f"optimize: exchange loop on the best start (worst case over directions, tol {spec.exchange_tol:g}, "
+              f"at most {spec.exchange_rounds} re-optimisations) ...", file=sys.stderr, flush=True)
+    try:
+        ex = refine_worst_case(problem, result, solver=solver, options=options, tol=spec.exchange_tol,
+                               max_rounds=spec.exchange_rounds, seed=seed)
+        return refined_result(result, ex)
+    except KeyboardInterrupt:
+        note = ("interrupted during the exchange loop: the best start is the multi-start's, not refined; its "
+                "value is a true worst case but possibly not the minimax of the basin")
+        return dataclasses.replace(result, partial=True, notes=(*result.notes, note)), None
 
 
 def _write(out: Path, result, data: dict, *, force: bool = False) -> None:
@@ -164,6 +198,8 @@ def _summary(result, data: dict, out: Path) -> str:
     if result.best is not None and not enumerated:
         at_best = sum(1 for s in result.starts if s.objective - result.best.objective <= prob.certify_tol)
         agree = f"{at_best} of {len(result.starts)} starts at the best value (within {prob.certify_tol:g})"
+        if data.get("worst_case") is not None:  # the starts' values are before the exchange loop refined the best
+            agree += " (the starts' values are before the exchange loop)"
     if result.bound is not None:
         lines.append(f"bound {result.bound:.9f}: {'CERTIFIED global optimum' if result.certified else 'not certified'}"
                      + (f", gap {result.gap:.3g}" if result.gap is not None else "")
@@ -199,6 +235,17 @@ def _summary(result, data: dict, out: Path) -> str:
                 bad = " (VIOLATED)" if cone["violation_deg"] > 1e-7 else ""
                 lines.append(f"keep-out cone {cone['angle_deg']:g} deg around {cone['direction']}: nearest unit at "
                              f"{cone['achieved_deg']:.4f} deg{bad}")
+    worst = data.get("worst_case")
+    if worst is not None:
+        ex = worst["exchange"]
+        lines.append(f"exchange loop: {worst['rounds']} re-optimisation(s), "
+                     f"{len(ex['added_directions'])} direction(s) added, final beta {ex['final_beta']:g}; "
+                     f"{ex['message']}; multi-start best {worst['multistart_best_objective']:.9g}")
+        for c in worst["recheck"]:
+            lines.append(f"true worst case {c['term']} = {c['true']:.9g} (direction "
+                         f"[{', '.join(f'{x:.4f}' for x in c['direction'])}]); re-checked over "
+                         f"{c['n_directions']} directions + refinement: {c['recheck']:.9g} (relative difference "
+                         f"{c['relative_difference']:.2g})")
     for note in result.notes:
         lines.append(f"note: {note}")
     lines.append(f"written: {out}/result.json, layout.yaml, layout.png, starts.png")

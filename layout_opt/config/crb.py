@@ -13,12 +13,17 @@
       smoothing: mean              # mean (<= the set's max) | lse (>= it); layout_opt.crb.worst
       extra_directions: []         # optional directions [x, y, z] added to the set
       check_directions: 4096       # grid of the true worst-case search that reports the value
+      exchange_tol: 1.0e-3         # layout-opt optimize: stop the exchange loop when (true - smoothed) / true
+                                   # <= this for every worst-case term
+      exchange_rounds: 16          # ... or after this many re-optimisations
 
 The terms are defined for models 6, 11 and 12 (the Cramér-Rao bound itself does not depend on the
 decoding model; model 9's exact layouts are blind to rotations about the body axes). The optimiser works
 with T = S^2, S the smoothed worst case over the direction set; the value reported for a layout is its
 true worst case over all directions (:mod:`layout_opt.terms`). ``layout_opt.optimize.worst_case.design_worst_case``
-runs the exchange loop (add the true worst direction, sharpen beta, re-optimise) until the two agree.
+runs the exchange loop (add the true worst direction, sharpen beta, re-optimise) until the two agree;
+``layout-opt optimize`` runs it after the multi-start whenever the objective or a constraint holds a
+worst-case term (the registry's ``worst_over_directions``), with ``exchange_tol`` and ``exchange_rounds``.
 With many directions IPOPT's exact Hessian is expensive to build: set ``solver: {options: {hessian:
 limited-memory}}`` (what ``layout-opt crb-study`` uses).
 
@@ -82,11 +87,18 @@ class CRBSpec(BaseModel):
     smoothing: Literal["mean", "lse"] = "mean"
     extra_directions: list[_Direction] = Field(default_factory=list)
     check_directions: int = Field(default=4096, ge=1, le=10_000_000)
+    exchange_tol: Any = 1e-3
+    exchange_rounds: int = Field(default=16, ge=0, le=1000)
 
     @field_validator("omega", mode="before")
     @classmethod
     def _omega(cls, v: Any) -> float:
         return as_positive(v, "omega0 [rad/s]")
+
+    @field_validator("exchange_tol", mode="before")
+    @classmethod
+    def _tol(cls, v: Any) -> float:
+        return as_positive(v, "relative tolerance of the exchange loop")
 
     @field_validator("beta", mode="before")
     @classmethod

@@ -89,6 +89,11 @@ class CRBTermSpec:
     check_directions : int
         Hemisphere grid of :func:`true_worst_case` when it reports the term's value (the registry's
         ``value``), before the local refinement.
+    exchange_tol : float
+        Relative agreement of the smoothed and the true worst case at which the exchange loop of
+        :mod:`layout_opt.optimize.worst_case` stops (``layout-opt optimize``), > 0.
+    exchange_rounds : int
+        Re-optimisations of that loop at most (>= 0).
     """
 
     omega: float = 1.0
@@ -99,6 +104,8 @@ class CRBTermSpec:
     extra_directions: tuple = ()
     smoothing: str = "lse"
     check_directions: int = 4096
+    exchange_tol: float = 1e-3
+    exchange_rounds: int = 16
 
     def __post_init__(self) -> None:
         if not (math.isfinite(float(self.omega)) and float(self.omega) > 0):
@@ -124,7 +131,14 @@ class CRBTermSpec:
         if isinstance(c, bool) or int(c) != c or c < 1:
             raise ValueError(f"check_directions must be a positive integer, got {c!r}")
         object.__setattr__(self, "extra_directions", tuple(tuple(float(x) for x in v) for v in extra / norms[:, None]))
+        if not (math.isfinite(float(self.exchange_tol)) and float(self.exchange_tol) > 0):
+            raise ValueError(f"exchange_tol must be a positive number, got {self.exchange_tol!r}")
+        k = self.exchange_rounds
+        if isinstance(k, bool) or int(k) != k or k < 0:
+            raise ValueError(f"exchange_rounds must be a non-negative integer, got {k!r}")
         object.__setattr__(self, "check_directions", int(c))
+        object.__setattr__(self, "exchange_tol", float(self.exchange_tol))
+        object.__setattr__(self, "exchange_rounds", int(k))
         object.__setattr__(self, "omega", float(self.omega))
         object.__setattr__(self, "sigma", float(sig[0]) if np.ndim(self.sigma) == 0 else tuple(sig.tolist()))
         object.__setattr__(self, "weights", w)
@@ -142,7 +156,8 @@ class CRBTermSpec:
         return {"omega": self.omega, "sigma": list(self.sigma) if isinstance(self.sigma, tuple) else self.sigma,
                 "weights": {"f": wf, "alpha": wa, "omega": ww}, "directions": self.n_directions, "beta": self.beta,
                 "extra_directions": [list(d) for d in self.extra_directions], "smoothing": self.smoothing,
-                "check_directions": self.check_directions}
+                "check_directions": self.check_directions, "exchange_tol": self.exchange_tol,
+                "exchange_rounds": self.exchange_rounds}
 
     @classmethod
     def from_dict(cls, d: dict) -> CRBTermSpec:
@@ -153,7 +168,8 @@ class CRBTermSpec:
                    weights=(w.get("f", 1.0), w.get("alpha", 1.0), w.get("omega", 1.0)),
                    n_directions=d.get("directions", 64), beta=d.get("beta", 50.0),
                    extra_directions=tuple(tuple(v) for v in d.get("extra_directions", ())),
-                   smoothing=d.get("smoothing", "lse"), check_directions=d.get("check_directions", 4096))
+                   smoothing=d.get("smoothing", "lse"), check_directions=d.get("check_directions", 4096),
+                   exchange_tol=d.get("exchange_tol", 1e-3), exchange_rounds=d.get("exchange_rounds", 16))
 
 
 def crb_worst_lower_bound(n: int, *, size: float, spec: CRBTermSpec, rho: float = 1.0) -> tuple[float, float]:

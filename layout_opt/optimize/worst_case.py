@@ -37,8 +37,11 @@ import numpy as np
 from ..crb.worst import worst_case_expression
 from ..model import Layout
 
-__all__ = ["TermCheck", "ExchangeRound", "ExchangeResult", "crb_terms_of", "check_terms", "refine_worst_case",
-           "design_worst_case", "with_directions"]
+__all__ = ["TermCheck", "ExchangeRound", "ExchangeResult", "Recheck", "crb_terms_of", "needs_exchange", "check_terms",
+           "refine_worst_case", "design_worst_case", "with_directions", "recheck", "refined_result",
+           "RECHECK_DIRECTIONS"]
+
+RECHECK_DIRECTIONS = 2000  # hemisphere grid of the independent re-check of a reported worst case
 
 
 @dataclass(frozen=True)
@@ -154,11 +157,18 @@ class ExchangeResult:
 
 
 def crb_terms_of(problem) -> tuple[str, ...]:
-    """The CRB worst-case terms (registry ``needs_crb``) in the problem's objective or constraints."""
+    """The worst-case-over-directions terms (registry ``worst_over_directions``) in the problem's objective or
+    constraints, in registry order."""
     from ..terms import TERMS
 
     used = [k for k, _ in problem.objective] + [k for k, _ in problem.constraints]
-    return tuple(k for k in TERMS if k in used and TERMS[k].needs_crb)
+    return tuple(k for k in TERMS if k in used and TERMS[k].worst_over_directions)
+
+
+def needs_exchange(problem) -> bool:
+    """True when ``problem`` optimises a worst case over directions (objective or constraint): its optimum
+    must go through :func:`refine_worst_case` before it is reported."""
+    return bool(crb_terms_of(problem))
 
 
 def check_terms(problem, layout: Layout) -> tuple[TermCheck, ...]:
@@ -317,3 +327,126 @@ def design_worst_case(problem, *, solver: str = "ipopt", options: dict | None = 
     out = refine_worst_case(problem, res, solver=solver, options=options, tol=tol, max_rounds=max_rounds,
                             beta_max=beta_max, seed=seed)
     return dataclasses.replace(out, time_s=res.time_s + out.time_s)
+
+
+@dataclass(frozen=True)
+class Recheck:
+    """An independent re-search of a worst-case term at a layout (a grid other than the reporting one).
+
+    Attributes
+    ----------
+    term : str
+    reported : float
+        The value the registry reports (grid of ``check_directions`` + refinement).
+    value : float
+        The re-check's worst case: a Fibonacci hemisphere of ``n_grid`` directions plus the 13 structured
+        ones (``n_directions`` in all), refined from its best points (:func:`~layout_opt.crb.worst.true_worst_case`).
+    grid_value : float
+        The best value on the re-check's grid alone (before refinement).
+    direction : tuple of float
+    n_directions : int
+    """
+
+    term: str
+    reported: float
+    value: float
+    grid_value: float
+    direction: tuple[float, float, float]
+    n_directions: int
+
+    @property
+    def true(self) -> float:
+        """The worst case found by either search (what is reported after the re-check)."""
+        return max(self.reported, self.value)
+
+    @property
+    def relative_difference(self) -> float:
+        """|value - reported| / reported (0 when both are inf, inf when only one is)."""
+        if self.value == self.reported:
+            return 0.0
+        if not (math.isfinite(self.value) and math.isfinite(self.reported)) or self.reported <= 0:
+            return math.inf
+        return abs(self.value - self.reported) / self.reported
+
+    def to_dict(self) -> dict:
+        return {"term": self.term, "reported": self.reported, "recheck": self.value, "grid_value": self.grid_value,
+                "relative_difference": self.relative_difference, "true": self.true,
+                "direction": list(self.direction), "n_directions": self.n_directions}
+
+
+def recheck(problem, layout: Layout, *, n_grid: int = RECHECK_DIRECTIONS) -> tuple[Recheck, ...]:
+    """Each worst-case term of ``problem`` at ``layout``: the reported value and a re-search over ``n_grid``
+    hemisphere directions (+ 13 structured, + refinement), numpy only."""
+    from ..crb.worst import true_worst_case
+
+    if n_grid < RECHECK_DIRECTIONS:
+        raise ValueError(f"the re-check needs at least {RECHECK_DIRECTIONS} directions, got {n_grid}")
+    spec = problem.crb_spec
+    values = problem.term_values(layout)
+    out = []
+    for term in crb_terms_of(problem):
+        wc = true_worst_case(layout, term=term, spec=spec, n_grid=n_grid)
+        out.append(Recheck(term=term, reported=float(values[term]), value=float(wc.value),
+                           grid_value=float(wc.grid_value), direction=tuple(float(x) for x in wc.direction),
+                           n_directions=int(wc.n_directions)))
+    return tuple(out)
+
+
+def refined_result(result, ex: ExchangeResult, *, n_grid: int = RECHECK_DIRECTIONS):
+    """``result`` (the multi-start, an OptimizeResult) with its best replaced by the exchange loop's layout.
+
+    The best start keeps its index and seed; its value, indices, theta, gradient and status are those of the
+    loop's returned round, with every worst-case term raised to the larger of the reported value and the
+    :func:`recheck` (so the objective is the true worst case found). The bound's gap and the certificate are
+    recomputed and a note says what was done. Returns (new OptimizeResult, report): the report (JSON-able, the
+    ``worst_case`` object of result.json) holds the true worst case of each term, the re-checks, the loop
+    (:meth:`ExchangeResult.to_dict`: rounds, added directions, final beta) and the multi-start's best value.
+    """
+    from ..optimize import NUISANCE_RCOND, _facts, certificate_holds
+    from ..optimize.multistart import piece_point
+
+    prob = result.problem
+    piece = _piece(ex.problem, ex.piece)
+    pt = piece_point(ex.problem, piece, np.asarray(ex.theta))
+    layout = ex.layout
+    if result.best_layout is not None and "units" in result.best_layout.meta:  # the unit grouping of the file
+        layout = layout.with_meta(units=result.best_layout.meta["units"])
+    checks = recheck(prob, layout, n_grid=n_grid)
+    indices = dict(pt["indices"])
+    for c in checks:
+        indices[c.term] = c.true
+    objective = prob.value_of(indices) if pt["max_violation"] <= _feas_tol() else math.inf
+    last = next(r for r in ex.rounds if r.checks is ex.checks)  # the round the loop returned
+    best = dataclasses.replace(
+        result.best, status=last.status, message=f"exchange loop: {ex.message} (multi-start: {result.best.message})",
+        objective=float(objective), indices=indices, piece=ex.piece, theta=tuple(ex.theta),
+        grad_norm=pt["grad_norm"], max_violation=pt["max_violation"], nuisance_rcond=pt["nuisance_rcond"],
+        iterations=result.best.iterations + sum(r.iterations for r in ex.rounds[1:]),
+        time_s=result.best.time_s + ex.time_s)
+    bound = result.bound
+    gap = None if bound is None or not math.isfinite(objective) else objective - bound
+    degenerate = bool(best.nuisance_rcond < NUISANCE_RCOND)
+    certified = certificate_holds(gap, prob.certify_tol, degenerate=degenerate)
+    added = len(ex.problem.crb_spec.extra_directions) - len(prob.crb_spec.extra_directions)
+    notes = [n for n in result.notes if not n.startswith("the best layout's nuisance block")] + [
+        f"worst case over the directions of omega: the best start was refined by the exchange loop "
+        f"({len(ex.rounds) - 1} re-optimisation(s), {added} direction(s) added, beta {prob.crb_spec.beta:g} -> "
+        f"{ex.problem.crb_spec.beta:g}; {ex.message}); reported values are true worst cases, re-checked over "
+        f"{checks[0].n_directions} directions + refinement"]
+    if degenerate:
+        notes.append(f"the refined layout's nuisance block is nearly rank-deficient (s_min/s_max = "
+                     f"{best.nuisance_rcond:.3g} < {NUISANCE_RCOND:g}): not certified")
+    report = {"true_worst_case": {c.term: c.true for c in checks}, "objective": float(objective),
+              "recheck_directions": checks[0].n_directions, "converged": ex.converged,
+              "rounds": len(ex.rounds) - 1, "multistart_best_objective": result.best.objective,
+              "recheck": [c.to_dict() for c in checks], "exchange": ex.to_dict()}
+    out = dataclasses.replace(result, best=best, best_layout=layout, gap=gap, certified=certified,
+                              degenerate=degenerate, notes=tuple(notes), facts=_facts(prob, layout),
+                              time_s=result.time_s + ex.time_s)
+    return out, report
+
+
+def _feas_tol() -> float:
+    from ..optimize.solvers import FEAS_TOL
+
+    return FEAS_TOL
