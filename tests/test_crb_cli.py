@@ -14,6 +14,7 @@ from layout_opt.cli.main import main
 LAYOUTS = Path(__file__).resolve().parents[1] / "problems" / "layouts"
 PAPER = str(LAYOUTS / "paper-spherical-12.yaml")
 TETRA = str(LAYOUTS / "tetra-triads-12.yaml")
+DESIGNED = str(Path(__file__).resolve().parents[1] / "results" / "crb-worst-12" / "layout.yaml")
 
 KEYS = ("fisher_rank", "omega_identifiable", "crb_trace_f", "crb_trace_alpha", "crb_trace_omega", "tau_f_alpha",
         "omega_index", "unidentifiable_directions", "seed")
@@ -47,6 +48,20 @@ def test_json_window_and_monte_carlo(capsys):
     assert set(d["ml_over_crb"]) == {"f", "alpha", "omega"}
     assert all(0.3 < v < 3 for v in d["ml_over_crb"].values())
     assert all(math.isfinite(d[k]) for k in ("crb_trace_f", "crb_trace_alpha", "crb_trace_omega"))
+
+
+def test_json_monte_carlo_attains_the_crb_within_5_percent_at_high_snr(capsys):
+    """Issue 17 done-when through the command: `crb LAYOUT ... --ml-trials T --seed S --json` on the committed
+    crb_worst optimum; every key the issue lists, and the plain MSE / CRB within 5 % (> 3 SE) per group."""
+    d = _json(capsys, DESIGNED, "--omega", "1", "2", "-0.5", "--alpha", "2", "-1", "0.5", "--sigma", "1e-4",
+              "--ml-trials", "8000", "--seed", "7")
+    for key in (*KEYS, "ml_over_crb"):
+        assert key in d, key
+    assert d["fisher_rank"] == 9 and d["omega_identifiable"] is True and d["unidentifiable_directions"] == []
+    assert d["seed"] == 7 and d["ml"]["trials"] == 8000 and d["ml"]["converged"] == 1.0
+    for g in ("f", "alpha", "omega"):
+        se = d["ml"]["ml_over_crb_se"][g]
+        assert 3 * se < 0.05 and abs(d["ml_over_crb"][g] - 1.0) <= 0.05, (g, d["ml_over_crb"][g], se)
 
 
 def test_text_report_explains_the_blind_direction(capsys):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from layout_opt.config.layout_file import load_layout
-from layout_opt.crb.bound import Window
+from layout_opt.crb.bound import Window, crb
 from layout_opt.crb.ml import ml_estimate, monte_carlo, simulate_readings
 from layout_opt.model import Layout
 
@@ -60,6 +60,49 @@ def test_ml_attains_the_crb_at_high_snr(name):
         # ... and the plain one within its own sampling error
         assert abs(mc.ratio[g] - 1.0) <= 3 * mc.ratio_se[g]
         assert abs(mc.bias[g]).max() <= 4 * mc.bias_se[g].max()
+
+
+# -- issue 17 done-when: the plain Monte-Carlo MSE / CRB within 5 % at high SNR ----------------------------------
+HIGH_SNR_SIGMA = 1e-4  # m/s^2: a |omega|^2 = 0.18 m/s^2 and |alpha| a = 0.08 m/s^2 are >> sigma
+EFFICIENCY_TRIALS = 8000  # SE of MSE/CRB ~ sqrt(2 tr C^2 / T) / tr C <= 0.016, so 5 % is > 3 SE
+
+
+def _attains(ratio: float, se: float, tol: float = 0.05) -> str | None:
+    """None when the Monte-Carlo shows MSE / CRB within ``tol`` of 1 with tol > 3 SE; otherwise why not."""
+    if not 3 * se < tol:
+        return f"too few trials: 3 SE = {3 * se:.3g} is not below {tol:g}"
+    if abs(ratio - 1.0) > tol:
+        return f"MSE / CRB = {ratio:.4f} is outside 1 +- {tol:g}"
+    return None
+
+
+@pytest.fixture(scope="module")
+def paper_high_snr():
+    lay = load_layout(LAYOUTS / "paper-spherical-12.yaml")
+    return lay, monte_carlo(lay, OMEGA, sigma=HIGH_SNR_SIGMA, alpha=ALPHA, trials=EFFICIENCY_TRIALS, seed=7)
+
+
+def test_plain_monte_carlo_attains_the_crb_within_5_percent_at_high_snr(paper_high_snr):
+    _, mc = paper_high_snr
+    assert mc.converged == 1.0 and mc.trials == EFFICIENCY_TRIALS and mc.seed == 7
+    for g in ("f", "alpha", "omega"):
+        assert _attains(mc.ratio[g], mc.ratio_se[g]) is None, (g, mc.ratio[g], mc.ratio_se[g])
+
+
+def test_the_5_percent_check_rejects_a_biased_estimator_a_wrong_sigma_and_too_few_trials(paper_high_snr):
+    lay, mc = paper_high_snr
+    for g in ("f", "alpha", "omega"):
+        # the ML estimate plus a constant offset b with |b|^2 = 0.1 tr CRB: mean |e + b|^2 = mse + 2 b.mean(e) + |b|^2
+        b = np.full(3, np.sqrt(0.1 * mc.crb_trace[g] / 3))
+        biased = (mc.mse[g] + 2 * b @ mc.bias[g] + b @ b) / mc.crb_trace[g]
+        assert "outside" in _attains(biased, mc.ratio_se[g])
+    # the bound of a 5 % larger sigma (the readings' noise misstated): MSE / CRB ~ 1 / 1.05^2
+    wrong = crb(lay, OMEGA, sigma=1.05 * HIGH_SNR_SIGMA)
+    for g, tr in (("f", wrong.trace_f), ("alpha", wrong.trace_alpha), ("omega", wrong.trace_omega)):
+        assert "outside" in _attains(mc.mse[g] / tr, mc.ratio_se[g])
+    # 200 trials cannot resolve 5 %
+    few = monte_carlo(lay, OMEGA, sigma=HIGH_SNR_SIGMA, alpha=ALPHA, trials=200, seed=7)
+    assert all("too few trials" in _attains(few.ratio[g], few.ratio_se[g]) for g in ("f", "alpha", "omega"))
 
 
 def test_ml_is_biased_at_small_omega():
