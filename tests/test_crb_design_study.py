@@ -104,6 +104,19 @@ def test_committed_blindness_of_the_design_card_subset():
     assert rb[9]["exact"] == rb[9]["layouts"] and rb[10]["exact"] == rb[10]["layouts"]
 
 
+@pytest.mark.slow
+def test_committed_blindness_of_every_design_card_layout():
+    """Which N = 9..18 design-card layouts are blind to some rotation: every committed row recomputed (~10 s)."""
+    rows = {r["layout"]: r for r in _study()["blind"]}
+    paths = sorted(CARD.glob("*.yaml"))
+    assert {p.stem for p in paths} == set(rows) and {r["n"] for r in rows.values()} == set(range(9, 19))
+    for path in paths:
+        b, r = blind_check(load_layout(path)), rows[path.stem]
+        assert (b.blind, b.exact) == (r["blind"], r["exact"]), path.stem
+        assert _close(b.min_ratio, r["min_singular_ratio"], rel=1e-6) or max(b.min_ratio, r["min_singular_ratio"]) \
+            < 1e-10, path.stem
+
+
 def test_figures_from_committed_data_and_fresh_maps(tmp_path):
     from layout_opt.plots import save_figure
     from layout_opt.plots.crb import crb_vs_omega_figure, omega_index_maps_figure

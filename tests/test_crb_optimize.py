@@ -64,6 +64,15 @@ def test_committed_layout_worst_case_equals_the_reported_value():
     assert data["problem"]["crb"]["omega"] == 1.0 and data["problem"]["crb"]["sigma"] == 0.01
 
 
+def test_the_front_door_reproduces_the_study_optimum_at_one_rad_per_s():
+    """`layout-opt optimize problems/crb-worst-12.yaml` and `layout-opt crb-study` (results/crb) run the same loop on
+    the same problem (8 starts, seed 0, tol 1e-4): the committed values agree."""
+    data, _ = _committed()
+    study = json.loads((ROOT / "results" / "crb" / "study" / "study.json").read_text())
+    row = next(r for r in study["rows"] if r["omega0"] == 1.0)
+    assert data["best"]["objective"] == pytest.approx(row["optimum"]["crb_worst"], rel=1e-6)
+
+
 def test_the_check_rejects_the_smoothed_value_and_a_perturbed_layout():
     """Can-fail: the solver's smoothed worst case, or the value of a nearby layout, is not the reported one."""
     data, layout = _committed()
