@@ -436,7 +436,16 @@ def refined_result(result, ex: ExchangeResult, *, n_grid: int = RECHECK_DIRECTIO
     if degenerate:
         notes.append(f"the refined layout's nuisance block is nearly rank-deficient (s_min/s_max = "
                      f"{best.nuisance_rcond:.3g} < {NUISANCE_RCOND:g}): not certified")
+    # epsilon constraints on a worst-case term hold for the smoothed value; state the true value against the cap
+    caps = [{"term": k, "max": mx, "true": indices[k], "relative_excess": indices[k] / mx - 1.0}
+            for k, mx in prob.constraints if k in indices and k in {c.term for c in checks}]
+    for cap in caps:
+        if cap["relative_excess"] > 0:
+            notes.append(f"the true worst case of the constrained term {cap['term']} ({cap['true']:.9g}) exceeds its "
+                         f"cap {cap['max']:g} by {cap['relative_excess']:.3g} (relative): the cap holds for the "
+                         "smoothed value; a smaller exchange_tol tightens it")
     report = {"true_worst_case": {c.term: c.true for c in checks}, "objective": float(objective),
+              "constraints": caps,
               "recheck_directions": checks[0].n_directions, "converged": ex.converged,
               "rounds": len(ex.rounds) - 1, "multistart_best_objective": result.best.objective,
               "recheck": [c.to_dict() for c in checks], "exchange": ex.to_dict()}
