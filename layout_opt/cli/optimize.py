@@ -106,8 +106,13 @@ def run(args: argparse.Namespace) -> int:
     finally:
         bar.close()
     worst = None
-    if needs_exchange(problem) and result.best is not None and not result.partial:
-        result, worst = _exchange(problem, result, name, options, seed, quiet=args.quiet)
+    if needs_exchange(problem) and result.best is not None and not problem.mounting.enumerated:
+        if result.partial:
+            result = dataclasses.replace(result, notes=(*result.notes, (
+                "interrupted before the exchange loop: the best start is not refined; its value is a true worst "
+                "case but possibly not the minimax of its basin")))
+        else:
+            result, worst = _exchange(problem, result, name, options, seed, quiet=args.quiet)
     if result.best_layout is not None:  # the layout file records the model it was designed for
         result = dataclasses.replace(result, best_layout=result.best_layout.with_meta(design_model=problem.model))
     data = result_dict(result, references=references)
