@@ -32,7 +32,8 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, metavar="W",
                    help="worker processes (overrides the file); at most the CPU cores unless --force-workers")
     p.add_argument("--force-workers", action="store_true", help="allow more workers than CPU cores")
-    p.add_argument("--solver", metavar="NAME", help="solver (overrides the file), e.g. ipopt, nlopt:LD_SLSQP")
+    p.add_argument("--solver", metavar="NAME", help="solver (overrides the file): auto (the default: nlopt:LD_LBFGS without "
+                   "constraint rows, ipopt with them), or a solver's name, e.g. ipopt, nlopt:LD_SLSQP")
     p.add_argument("--reference", action="append", default=[], metavar="LAYOUT",
                    help="also evaluate this layout file as a start point (stationarity); repeatable")
     p.add_argument("--json", action="store_true", help="print result.json on stdout")
@@ -132,6 +133,8 @@ def _write(out: Path, result, data: dict, *, force: bool = False) -> None:
 
 
 def _summary(result, data: dict, out: Path) -> str:
+    from ..optimize import AutoChoice
+
     prob = result.problem
     where = prob.mounting.phrase
     sym = f", symmetry {prob.symmetry}" if prob.symmetry else ""
@@ -143,6 +146,8 @@ def _summary(result, data: dict, out: Path) -> str:
         lines.append(f"solver: exact enumeration of {k if k is not None else 'all'} selections in "
                      f"{result.time_s:.2f} s" + (" (PARTIAL)" if result.partial else ""))
     else:
+        if result.solver_requested == "auto":  # the door's choice, as auto_choice's line says it
+            lines.append(AutoChoice(result.solver, {}, result.solver_reason).line)
         lines.append(f"solver {result.solver}: {len(result.starts)}/{result.n_starts} starts in {result.time_s:.2f} s"
                      + (" (PARTIAL)" if result.partial else ""))
     counts: dict[str, int] = {}

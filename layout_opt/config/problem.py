@@ -14,7 +14,10 @@
     constraints: []              # [{index: w_gdop, max: 0.9}]
     certify_tol: 1.0e-6          # optional: certified when best - bound <= this
     references: [layouts/x.yaml] # optional: layout files (relative to this file) evaluated as start points
-    solver: {name: ipopt, starts: 20, seed: 0, workers: 1, options: {}}
+    solver: {name: auto, starts: 20, seed: 0, workers: 1, options: {}}
+                                 # name: auto (the default: nlopt:LD_LBFGS without constraint rows, ipopt
+                                 # with them; layout_opt.optimize.solvers.auto_choice) or a solver's name,
+                                 # used unchanged; options need a named solver
     # mounts (issue 4): cube (size = half-side a), plane (half_width: b, board |x| <= a, |y| <= b, z = 0),
     # cylinder (size = radius R, height: h, lateral surface), sites (sites: [{point: [x, y, z], axes: [...]}]),
     # stack (spacing: s, two boards at z = -+s/2); plane and stack take a board: section (issue 12):
@@ -285,7 +288,7 @@ class BoardSpec(BaseModel):
 class SolverSpec(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    name: str = "ipopt"
+    name: str = "auto"  # the solver door's rule (layout_opt.optimize.solvers.auto_choice)
     starts: int = Field(default=20, ge=1, le=MAX_COUNT)
     seed: int = Field(default=0, ge=0, le=2**64 - 1)
     workers: int = Field(default=1, ge=1, le=MAX_COUNT)  # above the cores: refused by the commands

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -28,9 +28,12 @@ from .results import (  # noqa: F401
     StartResult,
 )
 from .solvers import (
+    AUTO,
     FEAS_TOL,
     SOLVERS,
     STATIONARY_RTOL,
+    AutoChoice,
+    auto_choice,
     check_options,
     get_solver,
     is_feasible,
@@ -40,6 +43,10 @@ from .solvers import (
 
 __all__ = [
     "optimize",
+    "resolve_solver",
+    "AUTO",
+    "AutoChoice",
+    "auto_choice",
     "certificate_holds",
     "stationarity",
     "piece_of_layout",
@@ -68,10 +75,25 @@ def certificate_holds(gap: float | None, tol: float, *, degenerate: bool) -> boo
     return bool(gap is not None and gap <= tol and not degenerate)
 
 
+def resolve_solver(problem: DesignProblem, solver: str = AUTO) -> AutoChoice | None:
+    """What ``solver`` means for ``problem``: the :func:`~layout_opt.optimize.solvers.auto_choice` for
+    ``auto`` (on the problem's constraint rows and its largest piece's chart coordinates), None for an
+    explicitly named solver (used unchanged) and for candidate sites (exact enumeration, no NLP solver)."""
+    if solver != AUTO or problem.mounting.enumerated:
+        return None
+    params = [p.param for p in problem.subproblems()]
+    n_params = max((p.n_params for p in params), default=0)
+    bounded = False
+    for p in params:
+        lb, ub = p.bounds()
+        bounded = bounded or bool(np.any(np.isfinite(lb)) or np.any(np.isfinite(ub)))
+    return auto_choice(n_constraints=problem.n_constraint_rows, n_params=n_params, bounded=bounded)
+
+
 def optimize(
     problem: DesignProblem,
     *,
-    solver: str = "ipopt",
+    solver: str = AUTO,
     options: dict | None = None,
     starts: int = 20,
     seed: int = 0,
@@ -84,9 +106,12 @@ def optimize(
     ----------
     problem : DesignProblem
     solver : str
-        A key of :data:`SOLVERS` (``ipopt``, ``nlopt:LD_SLSQP``, ...).
+        ``auto`` (the default: the solver :func:`resolve_solver` picks for the problem, recorded in
+        ``solver_requested`` / ``solver_reason``) or a key of :data:`SOLVERS` (``ipopt``,
+        ``nlopt:LD_SLSQP``, ...), used unchanged.
     options : dict, optional
-        Solver options (unknown names are an error; defaults in ``SOLVERS[solver].defaults``).
+        Solver options (unknown names are an error; defaults in ``SOLVERS[solver].defaults``; ``auto``
+        takes none).
     starts : int
         Number of random starts on the manifold.
     seed : int
@@ -105,11 +130,18 @@ def optimize(
         raise ValueError(f"starts must be >= 1, got {starts}")
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
+    requested = solver
     opts = check_options(solver, options, n_constraints=problem.n_constraint_rows)
+    choice = resolve_solver(problem, solver)
+    reason = ""
+    if choice is not None:  # auto: the rule's solver with the options it sets, on that solver's defaults
+        solver, reason = choice.name, choice.reason
+        opts = check_options(solver, choice.options, n_constraints=problem.n_constraint_rows)
     seeds = start_seeds(seed, starts)
     t0 = time.perf_counter()
     if problem.mounting.enumerated:  # candidate sites: exact enumeration instead of smooth pieces
-        return _optimize_sites(problem, solver, opts, seed, starts, workers, t0)
+        res = _optimize_sites(problem, solver, opts, seed, starts, workers, t0)
+        return replace(res, solver_requested=requested)
     done, interrupted = run_starts(problem, solver, opts, seeds, workers=workers, progress=progress)
     elapsed = time.perf_counter() - t0
     finite = [s for s in done if math.isfinite(s.objective)]
@@ -142,6 +174,7 @@ def optimize(
         starts=tuple(done), best=best, best_layout=layout, bound=bound, certified=certified, gap=gap,
         partial=interrupted, workers=int(workers), time_s=elapsed, versions=solver_versions(),
         notes=tuple(notes), degenerate=degenerate, facts=_facts(problem, layout),
+        solver_requested=requested, solver_reason=reason,
     )
 
 

@@ -134,6 +134,8 @@ class OptimizeResult:
     ill-conditioned layouts, never certified, and ``notes`` says so. ``facts`` holds the mount's and
     the best layout's bounding radius, the indices normalised by it, the mounting-constraint report
     (achieved separation, keep-out angles, violations) and how many discrete pieces were searched.
+    ``solver`` is the solver that ran; ``solver_requested`` what was asked for (``auto``, the default, or
+    the same name) and ``solver_reason`` why ``auto`` chose it.
     """
 
     problem: Any
@@ -154,6 +156,8 @@ class OptimizeResult:
     notes: tuple[str, ...] = field(default=())
     degenerate: bool = False
     facts: dict[str, Any] = field(default_factory=dict)  # mount facts: bounding radius, normalised indices, ...
+    solver_requested: str = ""  # what the caller asked for (``auto`` or a solver's name); "" = ``solver``
+    solver_reason: str = ""  # why ``auto`` chose ``solver`` ("" when the solver was named)
 
     @property
     def success_count(self) -> int:

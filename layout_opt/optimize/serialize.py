@@ -45,6 +45,8 @@ def result_dict(result: OptimizeResult, *, references: list[dict] | None = None)
         "problem": prob.to_dict(),
         "solver": {
             "name": result.solver,
+            "requested": result.solver_requested or result.solver,
+            "reason": result.solver_reason,
             "options": dict(result.options),
             "starts": result.n_starts,
             "seed": result.seed,

@@ -20,6 +20,23 @@ What :meth:`SolverInfo.solve` adds to every adapter:
   has status ``infeasible`` and a message naming the row and the violation in that row's unit;
 * **interrupts**: a SIGINT / SIGTERM during the solve stops it at the next iteration (IPOPT's iteration
   callback, NLopt's objective) and raises :class:`~layout_opt.optimize.interrupt.Interrupted` after it.
+
+**The default, ``auto``** (:func:`auto_choice`, the one place the rule lives): the solver that is fast for the
+problem at hand, chosen from the problem's shape alone:
+
+* no constraint rows (the problem is unconstrained or bound-only on its chart): ``nlopt:LD_LBFGS``, a
+  quasi-Newton method on the exact gradient (no QP, no Hessian to build);
+* constraint rows (index caps, min_separation, keep-outs, board outlines, footprints): ``ipopt`` with the
+  exact Hessian, which converges to the lowest stationary points on the committed board problems (SLSQP
+  and MMA stall short of contacts there);
+* constraint rows and more than :data:`AUTO_LARGE_PARAMS` chart coordinates: ``ipopt`` with
+  ``hessian: limited-memory`` (the exact SX Hessian of the Lagrangian grows with the square of the
+  coordinates and dominates time and memory there).
+
+:func:`optimize <layout_opt.optimize.optimize>` applies the rule once per problem (the largest piece decides)
+and records the request and the choice (``result.json``: ``solver.requested``, ``solver.name``,
+``solver.reason``); ``get_solver("auto")`` applies it per compiled problem for the other drivers. ``auto``
+takes no options: name the solver to set them. An explicitly named solver is used unchanged.
 """
 
 from __future__ import annotations
@@ -35,7 +52,7 @@ import numpy as np
 from . import interrupt
 from .results import SOLUTION_STATUSES, LocalResult
 
-__all__ = ["SOLVERS", "SolverInfo", "FEAS_TOL", "POLISH_MAX", "STATIONARY_RTOL", "IPOPT_STATUS", "NLOPT_STATUS",
+__all__ = ["SOLVERS", "AUTO", "AUTO_LARGE_PARAMS", "AutoChoice", "AUTO_SOLVER", "auto_choice", "SolverInfo", "FEAS_TOL", "POLISH_MAX", "STATIONARY_RTOL", "IPOPT_STATUS", "NLOPT_STATUS",
            "check_options", "get_solver", "solver_versions", "max_scaled_violation", "is_feasible",
            "violation_message", "polish", "is_stationary", "stationarity_tol"]
 
@@ -401,17 +418,84 @@ SOLVERS: dict[str, SolverInfo] = {
 }
 
 
+# -- the default: auto -------------------------------------------------------------------------------
+AUTO = "auto"
+AUTO_LARGE_PARAMS = 256  # chart coordinates above which a constrained problem gets IPOPT's limited-memory Hessian
+
+
+@dataclass(frozen=True)
+class AutoChoice:
+    """What ``auto`` picked: the solver's name, the options it sets (the solver's defaults otherwise) and why."""
+
+    name: str
+    options: dict[str, Any]
+    reason: str
+
+    @property
+    def line(self) -> str:
+        """The printed line: ``solver: auto -> nlopt:LD_LBFGS (bound-only chart)`` (the reason names the
+        options auto sets, e.g. the limited-memory Hessian)."""
+        return f"solver: auto -> {self.name} ({self.reason})"
+
+
+def auto_choice(*, n_constraints: int, n_params: int, bounded: bool = True) -> AutoChoice:
+    """The ``auto`` rule (module docstring): the solver for a problem of this shape.
+
+    Parameters
+    ----------
+    n_constraints : int
+        Inequality constraint rows c(theta) <= 0 (box bounds on the chart are not rows).
+    n_params : int
+        Chart coordinates (the largest piece's, for a problem of several pieces).
+    bounded : bool
+        Whether the chart has finite box bounds (only the reason's wording depends on it).
+
+    Returns
+    -------
+    AutoChoice
+    """
+    if n_constraints < 0 or n_params < 0:
+        raise ValueError(f"expected counts >= 0, got n_constraints={n_constraints}, n_params={n_params}")
+    if n_constraints == 0:
+        return AutoChoice("nlopt:LD_LBFGS", {}, "bound-only chart" if bounded else "unconstrained chart")
+    if n_params > AUTO_LARGE_PARAMS:
+        return AutoChoice("ipopt", {"hessian": "limited-memory"},
+                          f"{n_constraints} constraint rows, {n_params} chart coordinates > {AUTO_LARGE_PARAMS}: "
+                          "limited-memory Hessian")
+    return AutoChoice("ipopt", {}, f"{n_constraints} constraint rows: exact Hessian")
+
+
+def _auto_adapter(compiled, x0, lb, ub, *, options: dict, seed: int, params: np.ndarray) -> LocalResult:
+    """``auto`` on one compiled problem: the rule on its rows and coordinates, then that solver's adapter."""
+    bounded = bool(np.any(np.isfinite(lb)) or np.any(np.isfinite(ub)))
+    choice = auto_choice(n_constraints=compiled.n_cons, n_params=compiled.n_params, bounded=bounded)
+    opts = check_options(choice.name, choice.options)
+    raw = SOLVERS[choice.name].adapter(compiled, x0, lb, ub, options=opts, seed=seed, params=params)
+    return replace(raw, message=f"auto -> {choice.name}: {raw.message}")
+
+
+AUTO_SOLVER = SolverInfo(AUTO, _auto_adapter, {}, {}, True,
+                         "the default: nlopt:LD_LBFGS without constraint rows, ipopt with them "
+                         f"(limited-memory Hessian above {AUTO_LARGE_PARAMS} coordinates)")
+
+
 def get_solver(name: str) -> SolverInfo:
+    """The registered solver ``name``, or :data:`AUTO_SOLVER` for ``auto``; ValueError for an unknown name."""
+    if name == AUTO:
+        return AUTO_SOLVER
     try:
         return SOLVERS[name]
     except KeyError:
-        raise ValueError(f"unknown solver {name!r} (available: {', '.join(SOLVERS)})") from None
+        raise ValueError(f"unknown solver {name!r} (available: {AUTO}, {', '.join(SOLVERS)})") from None
 
 
 def check_options(name: str, options: dict[str, Any] | None, *, n_constraints: int = 0) -> dict[str, Any]:
     """The solver's options with defaults filled in; ValueError naming an unknown or bad option."""
     info = get_solver(name)
     out = dict(info.defaults)
+    if name == AUTO and options:
+        raise ValueError(f"solver auto takes no options (got {', '.join(map(str, options))}): name the solver to "
+                         "set them, e.g. ipopt or nlopt:LD_LBFGS")
     for key, value in (options or {}).items():
         if key not in info.options:
             raise ValueError(f"unknown option {key!r} for solver {name} (allowed: {', '.join(info.options)})")
