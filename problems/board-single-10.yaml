@@ -27,8 +27,9 @@ board:
   footprint: [0.005, 0.005]
   clearance: 0.0005
 max_pieces: 10
-# Regenerate: layout-opt optimize problems/board-single-10.yaml (the default solver, IPOPT)
-solver: {name: ipopt, starts: 6, seed: 0}
+# solver: auto, the default (constraint rows: IPOPT with the exact Hessian).
+# Regenerate: layout-opt optimize problems/board-single-10.yaml
+solver: {starts: 6, seed: 0}
 sensitivity:                 # `layout-opt sensitivity LAYOUT --problem THIS`: placement and alignment errors
   model: "6"
   position_error: 0.0001     # [m] pick-and-place, each component

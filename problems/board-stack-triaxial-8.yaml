@@ -25,9 +25,9 @@ board:
   footprint: [0.003, 0.003]
   clearance: 0.0005
 max_pieces: 9
-# solver: SLSQP, as for board-triaxial-8 (IPOPT's ~1e-8 feasibility issue, issue 12 item 1).
+# solver: auto, the default (constraint rows: IPOPT with the exact Hessian).
 # Regenerate: layout-opt optimize problems/board-stack-triaxial-8.yaml
-solver: {name: nlopt:LD_SLSQP, starts: 8, seed: 0}
+solver: {starts: 8, seed: 0}
 sensitivity:                 # `layout-opt sensitivity LAYOUT --problem THIS`: placement and alignment errors
   model: "6"
   position_error: 0.0001     # [m] pick-and-place, each component

@@ -25,10 +25,9 @@ board:
   footprint: [0.003, 0.003]
   clearance: 0.0005
 max_pieces: 1
-# solver: IPOPT (the default) ends every start 'infeasible' here by ~1.8e-8 (its bound relaxation plus the
-# clip to the box exceed the absolute 1e-8 feasibility test: issue 12 item 1, being fixed); SLSQP converges.
+# solver: auto, the default (constraint rows: IPOPT with the exact Hessian).
 # Regenerate: layout-opt optimize problems/board-triaxial-32.yaml
-solver: {name: nlopt:LD_SLSQP, starts: 4, seed: 0}
+solver: {starts: 4, seed: 0}
 sensitivity:                 # `layout-opt sensitivity LAYOUT --problem THIS`: placement and alignment errors
   model: "6"
   position_error: 0.0001     # [m] pick-and-place, each component

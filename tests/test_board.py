@@ -351,11 +351,12 @@ def test_worked_example_regenerates_its_committed_result(tmp_path, capsys):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["board-triaxial-8", "board-triaxial-32", "board-stack-triaxial-8"])
 def test_triad_boards_regenerate_and_verify_stationary(name, tmp_path, capsys):
-    """The 8- and 32-chip boards and the stack, with the solver their files name (see their comments on IPOPT)."""
+    """The 8- and 32-chip boards and the stack, with the default solver (auto -> ipopt: constraint rows)."""
     path = ROOT / "problems" / f"{name}.yaml"
     out = tmp_path / name
     assert main(["optimize", str(path), "--out", str(out), "--quiet"]) == 0
     res = json.loads((out / "result.json").read_text())
+    assert res["solver"]["requested"] == "auto" and res["solver"]["name"] == "ipopt"
     committed = json.loads((ROOT / "results" / name / "result.json").read_text())
     assert res["best"]["objective"] == pytest.approx(committed["best"]["objective"], rel=1e-6)
     np.testing.assert_allclose(load_layout(out / "layout.yaml").positions,

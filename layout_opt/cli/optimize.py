@@ -13,7 +13,7 @@ from ..config.layout_file import load_layout
 from ..config.problem import load_problem_file
 from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path, write_layout
-from ..optimize import optimize, stationarity
+from ..optimize import FEAS_TOL, optimize, stationarity
 from ..optimize.serialize import result_dict, stationarity_dict
 from .progress import Progress
 
@@ -189,16 +189,23 @@ def _summary(result, data: dict, out: Path) -> str:
         lines.append(f"bounding radius R = {facts['layout_bounding_radius']:.6g} m (mount "
                      f"{facts['mount_bounding_radius']:.6g} m); normalised by R: w_gdop {nz['w_gdop']:.6f}, "
                      f"gdop {nz['gdop']:.6f}")
+    tol_m = FEAS_TOL * prob.size  # the feasibility rule for lengths: short by at most 1e-7 a [m]
+
+    def short(v: float, sep: str) -> str:
+        if v > tol_m:
+            return f"{sep} VIOLATED by {v:.3g} m"
+        return f"{sep} short by {v:.2g} m, within the feasibility rule (1e-7 a = {tol_m:.2g} m)" if v > 0 else ""
+
     for key, rep in facts.get("mount_constraints", {}).items():
         if key == "min_separation":
             lines.append(f"min_separation {rep['required']:g} m: achieved {rep['achieved']:.6g} m"
-                         + (f", VIOLATED by {rep['violation']:.3g} m" if rep["violation"] > 1e-9 else ""))
+                         + short(rep["violation"], ","))
         elif key == "board":  # a board's outline, keep-outs and footprints (layout_opt.geometry.board)
             gaps = [f"{k['keep_out']} {k['nearest_gap'] * 1e3:.4g} mm" for k in rep["keep_outs"]]
             if "footprints" in rep:
                 gaps.append(f"footprints {rep['footprints']['nearest_gap'] * 1e3:.4g} mm")
             lines.append(f"board clearances (required {rep['clearance'] * 1e3:g} mm): " + ", ".join(gaps)
-                         + (f"; VIOLATED by {rep['violation']:.3g} m" if rep["violation"] > 1e-9 else ""))
+                         + short(rep["violation"], ";"))
         elif key == "keep_out":
             for cone in rep:
                 bad = " (VIOLATED)" if cone["violation_deg"] > 1e-7 else ""
