@@ -275,6 +275,12 @@ class _Scalarised:
                                         weights=self.names, bounds=self.cons,
                                         builder=_Terms(problem, setup, sigma))
         opts = dict(options or {})
+        if solver == "auto":  # the door's rule on this compiled problem (its bound rows are constraint rows)
+            from .optimize.solvers import auto_choice
+
+            choice = auto_choice(n_constraints=self.compiled.n_cons, n_params=self.compiled.n_params)
+            check_options("auto", opts)
+            solver, opts = choice.name, dict(choice.options)
         if solver == "ipopt" and front_options:
             opts = {**_FRONT_IPOPT, **opts}
         self.solver = solver
