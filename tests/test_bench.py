@@ -24,7 +24,8 @@ from layout_opt.model import Layout, evaluate_model, gdop_indices, six_columns
 # the test suite's smallest setting: the same keys as --quick, one repeat, a 2-problem sweep
 TINY = {"indices": {"repeats": 1, "min_batch_s": 0.0}, "optimizer": {"repeats": 1},
         "sweep": {"max_problems": 2}, "mc": {"repeats": 1},
-        "redundancy": {"stride": 500, "repeats": 1, "reports": False}}
+        "redundancy": {"stride": 500, "repeats": 1, "reports": False},
+        "default_solver": {"starts": {"n12": 2, "n96": 1}}}
 
 
 def _central_grad(f, x, h=1e-6):
@@ -131,7 +132,8 @@ def _check_bench_object(data: dict, out_dir) -> None:
     assert data["quick"] is True
     assert set(data["items"]) == set(ITEMS)
     assert data["index_all_agree"] is True
-    for k in ("optimizer_speedup_vs_scipy_fd", "mc_speedup_vs_loop", "sweep_parallel_efficiency",
+    for k in ("optimizer_speedup_vs_scipy_fd", "optimizer_default_speedup_vs_scipy_fd",
+              "optimizer_default_speedup_vs_scipy_fd_n96", "mc_speedup_vs_loop", "sweep_parallel_efficiency",
               "sweep_time_s_1_worker", "sweep_time_s_2_workers", "index_calls_per_s_numpy_m6_n768",
               "index_scaling_exponent_fd_m6", "memory_rss_peak_mib_indices"):
         assert isinstance(data[k], float) and math.isfinite(data[k]), k

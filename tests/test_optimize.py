@@ -330,7 +330,7 @@ def test_creeping_model12_optimum_is_flagged_not_certified():
     """Model 12 with free axes: the bound sqrt(1.5) is approached only as u.r -> 0, where the squared-rate
     columns lose rank; the result must say so rather than report the ill-conditioned point as an optimum."""
     p = DesignProblem(name="m12", n=12, size=0.035, units="single", axes="free", model="12")
-    res = optimize(p, options={"max_iter": 150}, starts=1, seed=0)
+    res = optimize(p, solver="ipopt", options={"max_iter": 150}, starts=1, seed=0)
     assert res.degenerate and not res.certified
     assert res.best.nuisance_rcond < 1e-3
     assert any("nearly rank-deficient" in n for n in res.notes)

@@ -113,7 +113,7 @@ CASES = [
     ({"constraints": [{"index": "w_gdop", "max": 0}]},
      "prob.yaml: constraints[0].max: expected a positive finite number (largest allowed index), got 0"),
     ({"solver": {"name": "nlopt:LD_NEWTON"}},
-     "prob.yaml: solver.name: unknown solver 'nlopt:LD_NEWTON' (available: ipopt, nlopt:LD_SLSQP, "
+     "prob.yaml: solver.name: unknown solver 'nlopt:LD_NEWTON' (available: auto, ipopt, nlopt:LD_SLSQP, "
      "nlopt:LD_MMA, nlopt:LD_CCSAQ, nlopt:LD_LBFGS, nlopt:LN_COBYLA, nlopt:GN_ISRES, nlopt:G_MLSL_LDS, "
      "nlopt:AUGLAG)"),
     ({"solver": {"name": "ipopt", "options": {"maxiter": 5}}},

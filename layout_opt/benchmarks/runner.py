@@ -10,6 +10,9 @@ Items (the issue's numbering):
 5. memory of each, measured by :func:`layout_opt.benchmarks.memory.run_isolated`
 6. ``redundancy`` :func:`layout_opt.benchmarks.redundancy.run_redundancy_benchmark` (batched failure analysis
    against the rank loop, and the report times)
+7. ``default_solver`` :func:`layout_opt.benchmarks.default_solver.run_default_solver_benchmark` (the default
+   path, ``optimize(problem)`` with solver ``auto``, against scipy SLSQP with finite differences at N = 12
+   and N = 96)
 
 The object holds flat, stable figure names at the top level (``FIGURES`` lists them with their
 meaning; later versions compare with them), the machine (cores, CPU model, memory, library versions,
@@ -35,7 +38,7 @@ __all__ = ["run_bench", "machine_info", "render_table", "render_markdown", "figu
            "optimizer_item", "mc_item", "ITEMS"]
 
 SCHEMA = "layout-opt-bench/1"
-ITEMS = ("indices", "optimizer", "sweep", "mc", "redundancy")
+ITEMS = ("indices", "optimizer", "sweep", "mc", "redundancy", "default_solver")
 # One BLAS thread per process unless the user set otherwise: on a shared 2-core machine a multi-threaded
 # OpenBLAS spinning against other processes made scipy's SLSQP ~10x slower per evaluation (measured:
 # 1.3 ms vs 0.13 ms at load 5), which would inflate the baseline and every ratio against it.
@@ -145,6 +148,8 @@ _TARGETS = {
     "mc": ("layout_opt.benchmarks.runner:mc_item", "layout_opt.benchmarks.runner:mc_probe"),
     "redundancy": ("layout_opt.benchmarks.redundancy:run_redundancy_benchmark",
                    "layout_opt.benchmarks.redundancy:memory_probe"),
+    "default_solver": ("layout_opt.benchmarks.default_solver:run_default_solver_benchmark",
+                       "layout_opt.benchmarks.default_solver:memory_probe"),
 }
 
 
@@ -260,8 +265,26 @@ def _redundancy_figures(r: dict) -> dict:
                                                    "redundancy_patterns": r["patterns"]}
 
 
+def _default_solver_names() -> list[str]:
+    from .default_solver import FIGURE_KEYS
+
+    names = []
+    for key in FIGURE_KEYS.values():
+        names += [key, key + "_same_success"]
+    return names + ["optimizer_default_solver", "optimizer_default_solver_n96"]
+
+
+def _default_solver_figures(r: dict) -> dict:
+    """The default path's ratios (item 7) and the solver ``auto`` chose for each case."""
+    out = {k: r[k] for k in _default_solver_names() if k in r}
+    for case, suffix in (("n12", ""), ("n96", "_n96")):
+        if case in r["cases"]:
+            out["optimizer_default_solver" + suffix] = r["cases"][case]["default"]["solver"]
+    return out
+
+
 _FIGURES = {"indices": _index_figures, "optimizer": _optimizer_figures, "sweep": _sweep_figures,
-            "mc": _mc_figures, "redundancy": _redundancy_figures}
+            "mc": _mc_figures, "redundancy": _redundancy_figures, "default_solver": _default_solver_figures}
 
 
 def _memory_figures(item: str, mem: dict) -> dict:
@@ -288,6 +311,7 @@ def figure_names() -> list[str]:
               "sweep_parallel_efficiency", "sweep_problems"]
     names += list(_MC_KEYS) + ["mc_loop_rate_n12", "mc_floor_rate_n12"]
     names += list(_REDUNDANCY_KEYS) + ["redundancy_agree", "redundancy_patterns"]
+    names += _default_solver_names()
     for item in ITEMS:
         names += list(_memory_figures(item, {"rss_peak_mib": 0, "rss_item_mib": 0, "children_rss_peak_mib": 0,
                                              "tracemalloc_peak_mib": 0}))
@@ -451,7 +475,24 @@ def render_table(d: dict) -> str:
                  f"{_fmt(d['redundancy_speedup_vs_rank_loop'])} (target {red['targets']['speedup_vs_rank_loop']:g})")
     lines.append(f"   full report (layout-opt redundancy): N = 24 {_fmt(d['redundancy_report_s_n24'])} s, "
                  f"N = 96 {_fmt(d['redundancy_report_s_n96'])} s (target < {red['targets']['report_s_n96']:g} s)")
+    lines += _default_solver_lines(d)
     return "\n".join(lines) + "\n"
+
+
+def _default_solver_lines(d: dict) -> list[str]:
+    """Item 7 of the table: the default path against the scipy finite-difference baseline."""
+    item = d["items"].get("default_solver")
+    if not item:
+        return []
+    lines = ["", f"7. default solver (optimize(problem), solver auto; cold: compile included; median of "
+                 f"{item['repeats']} runs) vs scipy SLSQP + finite differences, same starts:"]
+    for key, c in item["cases"].items():
+        dd, b = c["default"], c["scipy:SLSQP-fd"]
+        target = item["targets"].get(f"optimizer_default_speedup_vs_scipy_fd{'' if key == 'n12' else '_' + key}")
+        lines.append(f"   {c['problem']} (N = {c['n']}, {c['starts']} starts): auto -> {dd['solver']} "
+                     f"{dd['time_s']:.3g} s, success {dd['success_rate']:.0%}; scipy {b['time_s']:.3g} s, success "
+                     f"{b['success_rate']:.0%}: {c['speedup']:.3g}x (target {_fmt(target, 'g')})")
+    return lines
 
 
 def render_markdown(d: dict) -> str:

@@ -76,7 +76,8 @@ def optimal_set_facts(*, starts: int = 20, seed: int = 0, paper_path: str = "pro
     out["model9_patterns"] = table
 
     p9 = DesignProblem(name="paper-sphere-dual-12", n=12, size=0.035, units="dual", axes="tangent", model="9")
-    res9 = optimize(p9, starts=starts, seed=seed)
+    # ipopt, as problems/paper-sphere-dual-12*.yaml name it: the facts are about the layouts those runs return
+    res9 = optimize(p9, solver="ipopt", starts=starts, seed=seed)
     best9 = res9.best_layout
     out["model9_optimiser"] = {
         "best_gdop": res9.best.objective,
@@ -119,7 +120,7 @@ def optimal_set_facts(*, starts: int = 20, seed: int = 0, paper_path: str = "pro
     # -- model 6: the larger family --------------------------------------------------------------------
     p6 = DesignProblem(name="paper-sphere-dual-12-model6", n=12, size=0.035, units="dual", axes="tangent",
                        model="6")
-    res6 = optimize(p6, starts=starts, seed=seed)
+    res6 = optimize(p6, solver="ipopt", starts=starts, seed=seed)
     param = p6.sphere_param()
     m_dev = s1 = s2 = 0.0
     octa = 0
