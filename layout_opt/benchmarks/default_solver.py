@@ -108,7 +108,7 @@ def run_default_solver_benchmark(*, quick: bool = False, repeats: int | None = N
         runs_d = [_default_run(problem, spec["starts"], seed) for _ in range(repeats)]
         runs_b = [_scipy_fd_run(problem, spec["starts"], seed) for _ in range(repeats)]
 
-        def rate(values) -> float:
+        def rate(values, target=target) -> float:
             return sum(abs(v - target) <= _TOL for v in values) / len(values)
 
         t_d = float(np.median([r["time_s"] for r in runs_d]))

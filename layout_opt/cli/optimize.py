@@ -32,8 +32,9 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, metavar="W",
                    help="worker processes (overrides the file); at most the CPU cores unless --force-workers")
     p.add_argument("--force-workers", action="store_true", help="allow more workers than CPU cores")
-    p.add_argument("--solver", metavar="NAME", help="solver (overrides the file): auto (the default: nlopt:LD_LBFGS without "
-                   "constraint rows, ipopt with them), or a solver's name, e.g. ipopt, nlopt:LD_SLSQP")
+    p.add_argument("--solver", metavar="NAME",
+                   help="solver (overrides the file): auto (the default: nlopt:LD_LBFGS without constraint rows, "
+                        "ipopt with them), or a solver's name, e.g. ipopt, nlopt:LD_SLSQP")
     p.add_argument("--reference", action="append", default=[], metavar="LAYOUT",
                    help="also evaluate this layout file as a start point (stationarity); repeatable")
     p.add_argument("--json", action="store_true", help="print result.json on stdout")

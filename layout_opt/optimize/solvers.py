@@ -52,7 +52,8 @@ import numpy as np
 from . import interrupt
 from .results import SOLUTION_STATUSES, LocalResult
 
-__all__ = ["SOLVERS", "AUTO", "AUTO_LARGE_PARAMS", "AutoChoice", "AUTO_SOLVER", "auto_choice", "SolverInfo", "FEAS_TOL", "POLISH_MAX", "STATIONARY_RTOL", "IPOPT_STATUS", "NLOPT_STATUS",
+__all__ = ["SOLVERS", "AUTO", "AUTO_LARGE_PARAMS", "AutoChoice", "AUTO_SOLVER", "auto_choice",
+           "SolverInfo", "FEAS_TOL", "POLISH_MAX", "STATIONARY_RTOL", "IPOPT_STATUS", "NLOPT_STATUS",
            "check_options", "get_solver", "solver_versions", "max_scaled_violation", "is_feasible",
            "violation_message", "polish", "is_stationary", "stationarity_tol"]
 
@@ -420,7 +421,12 @@ SOLVERS: dict[str, SolverInfo] = {
 
 # -- the default: auto -------------------------------------------------------------------------------
 AUTO = "auto"
-AUTO_LARGE_PARAMS = 256  # chart coordinates above which a constrained problem gets IPOPT's limited-memory Hessian
+# Chart coordinates above which a constrained problem gets IPOPT's limited-memory Hessian. Measured (1 start,
+# a loaded 2-core machine): 48 dual units on the sphere with min_separation (288 coordinates, 1128 rows) take
+# 40 s and 470 MB with the exact Hessian, 5.2 s and 95 MB with limited memory, the same value; below, on
+# board-triaxial-32 (64 coordinates, 1120 rows), the exact Hessian reaches lower points (best of 4 starts
+# 0.539317 against 0.540261) in less time.
+AUTO_LARGE_PARAMS = 256
 
 
 @dataclass(frozen=True)
