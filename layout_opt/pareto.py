@@ -278,8 +278,8 @@ class _Scalarised:
         if solver == "auto":  # the door's rule on this compiled problem (its bound rows are constraint rows)
             from .optimize.solvers import auto_choice
 
-            choice = auto_choice(n_constraints=self.compiled.n_cons, n_params=self.compiled.n_params)
             check_options("auto", opts)
+            choice = auto_choice(n_constraints=self.compiled.n_cons, n_params=self.compiled.n_params, options=opts)
             solver, opts = choice.name, dict(choice.options)
         if solver == "ipopt" and front_options:
             opts = {**_FRONT_IPOPT, **opts}

@@ -3,7 +3,8 @@
 The rule (``layout_opt.optimize.solvers.auto_choice``): no constraint rows -> nlopt:LD_LBFGS; constraint rows
 -> ipopt with the exact Hessian; constraint rows and more than AUTO_LARGE_PARAMS chart coordinates -> ipopt
 with the limited-memory Hessian. The choice is recorded (result.json: solver.requested / name / reason) and
-printed; an explicitly named solver is used unchanged; auto takes no options.
+printed; an explicitly named solver is used unchanged; options given without a name are IPOPT's (as before
+auto), so auto then picks ipopt.
 """
 
 from __future__ import annotations
@@ -48,10 +49,14 @@ def test_auto_rule_picks_by_rows_and_coordinates(rows, params, bounded, name, op
         auto_choice(n_constraints=-1, n_params=params)
 
 
-def test_auto_takes_no_options_and_unknown_names_list_it():
-    assert check_options("auto", None) == {} and check_options("auto", {}) == {}
-    with pytest.raises(ValueError, match="solver auto takes no options .*max_iter.*name the solver"):
-        check_options("auto", {"max_iter": 10})
+def test_options_without_a_name_are_ipopts_and_unknown_names_list_auto():
+    assert check_options("auto", None) == {} and check_options("auto", {"max_iter": 10}) == {"max_iter": 10}
+    with pytest.raises(ValueError, match="unknown option 'maxeval' for solver ipopt"):
+        check_options("auto", {"maxeval": 10})
+    c = auto_choice(n_constraints=0, n_params=12, options={"hessian": "limited-memory"})
+    assert (c.name, c.options) == ("ipopt", {"hessian": "limited-memory"}) and "IPOPT's" in c.reason
+    c = auto_choice(n_constraints=2, n_params=AUTO_LARGE_PARAMS + 1, options={"max_iter": 7})
+    assert (c.name, c.options) == ("ipopt", {"hessian": "limited-memory", "max_iter": 7})
     with pytest.raises(ValueError, match=r"unknown solver 'lbfgs' \(available: auto, ipopt"):
         get_solver("lbfgs")
 
@@ -84,8 +89,8 @@ def test_a_named_solver_is_used_unchanged():
     assert (res.solver, res.solver_requested, res.solver_reason) == ("ipopt", "ipopt", "")
     assert result_dict(res)["solver"]["requested"] == "ipopt"
     assert resolve_solver(FREE, "nlopt:LD_SLSQP") is None and resolve_solver(FREE).name == "nlopt:LD_LBFGS"
-    with pytest.raises(ValueError, match="solver auto takes no options"):
-        optimize(FREE, options={"tol": 1e-8}, starts=1)
+    res = optimize(FREE, options={"max_iter": 50}, starts=1)  # options without a name: IPOPT's
+    assert (res.solver, res.solver_requested, res.options["max_iter"]) == ("ipopt", "auto", 50)
 
 
 def test_get_solver_auto_chooses_per_compiled_problem():
@@ -117,9 +122,9 @@ def test_cli_prints_the_choice_and_honours_solver(tmp_path, capsys):
     assert "solver: auto" not in out and "solver nlopt:LD_SLSQP: 2/2 starts" in out
     d = json.loads((tmp_path / "b" / "result.json").read_text())["solver"]
     assert (d["requested"], d["name"], d["reason"]) == ("nlopt:LD_SLSQP", "nlopt:LD_SLSQP", "")
-    src.write_text(src.read_text().replace("{starts: 2}", "{starts: 2, options: {max_iter: 5}}"))
+    src.write_text(src.read_text().replace("{starts: 2}", "{starts: 2, options: {maxeval: 5}}"))
     assert main(["optimize", str(src), "--out", str(tmp_path / "c"), "--quiet"]) == 2
-    assert "solver auto takes no options" in capsys.readouterr().err
+    assert "solver.options: unknown option 'maxeval' for solver ipopt" in capsys.readouterr().err
 
 
 # -- issue 12's board under the default ------------------------------------------------------------------

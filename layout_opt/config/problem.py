@@ -17,7 +17,7 @@
     solver: {name: auto, starts: 20, seed: 0, workers: 1, options: {}}
                                  # name: auto (the default: nlopt:LD_LBFGS without constraint rows, ipopt
                                  # with them; layout_opt.optimize.solvers.auto_choice) or a solver's name,
-                                 # used unchanged; options need a named solver
+                                 # used unchanged; options without a name are IPOPT's (auto -> ipopt)
     # mounts (issue 4): cube (size = half-side a), plane (half_width: b, board |x| <= a, |y| <= b, z = 0),
     # cylinder (size = radius R, height: h, lateral surface), sites (sites: [{point: [x, y, z], axes: [...]}]),
     # stack (spacing: s, two boards at z = -+s/2); plane and stack take a board: section (issue 12):

@@ -75,10 +75,11 @@ def certificate_holds(gap: float | None, tol: float, *, degenerate: bool) -> boo
     return bool(gap is not None and gap <= tol and not degenerate)
 
 
-def resolve_solver(problem: DesignProblem, solver: str = AUTO) -> AutoChoice | None:
+def resolve_solver(problem: DesignProblem, solver: str = AUTO, options: dict | None = None) -> AutoChoice | None:
     """What ``solver`` means for ``problem``: the :func:`~layout_opt.optimize.solvers.auto_choice` for
-    ``auto`` (on the problem's constraint rows and its largest piece's chart coordinates), None for an
-    explicitly named solver (used unchanged) and for candidate sites (exact enumeration, no NLP solver)."""
+    ``auto`` (on the problem's constraint rows, its largest piece's chart coordinates and the options given),
+    None for an explicitly named solver (used unchanged) and for candidate sites (exact enumeration, no NLP
+    solver)."""
     if solver != AUTO or problem.mounting.enumerated:
         return None
     params = [p.param for p in problem.subproblems()]
@@ -87,7 +88,8 @@ def resolve_solver(problem: DesignProblem, solver: str = AUTO) -> AutoChoice | N
     for p in params:
         lb, ub = p.bounds()
         bounded = bounded or bool(np.any(np.isfinite(lb)) or np.any(np.isfinite(ub)))
-    return auto_choice(n_constraints=problem.n_constraint_rows, n_params=n_params, bounded=bounded)
+    return auto_choice(n_constraints=problem.n_constraint_rows, n_params=n_params, bounded=bounded,
+                       options=options)
 
 
 def optimize(
@@ -110,8 +112,8 @@ def optimize(
         ``solver_requested`` / ``solver_reason``) or a key of :data:`SOLVERS` (``ipopt``,
         ``nlopt:LD_SLSQP``, ...), used unchanged.
     options : dict, optional
-        Solver options (unknown names are an error; defaults in ``SOLVERS[solver].defaults``; ``auto``
-        takes none).
+        Solver options (unknown names are an error; defaults in ``SOLVERS[solver].defaults``); with
+        ``auto`` they are IPOPT's and ``auto`` picks ``ipopt``.
     starts : int
         Number of random starts on the manifold.
     seed : int
@@ -132,7 +134,7 @@ def optimize(
         raise ValueError(f"workers must be >= 1, got {workers}")
     requested = solver
     opts = check_options(solver, options, n_constraints=problem.n_constraint_rows)
-    choice = resolve_solver(problem, solver)
+    choice = resolve_solver(problem, solver, options)
     reason = ""
     if choice is not None:  # auto: the rule's solver with the options it sets, on that solver's defaults
         solver, reason = choice.name, choice.reason

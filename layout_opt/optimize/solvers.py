@@ -35,8 +35,10 @@ problem at hand, chosen from the problem's shape alone:
 
 :func:`optimize <layout_opt.optimize.optimize>` applies the rule once per problem (the largest piece decides)
 and records the request and the choice (``result.json``: ``solver.requested``, ``solver.name``,
-``solver.reason``); ``get_solver("auto")`` applies it per compiled problem for the other drivers. ``auto``
-takes no options: name the solver to set them. An explicitly named solver is used unchanged.
+``solver.reason``); ``get_solver("auto")`` applies it per compiled problem for the other drivers. Solver
+options given without a solver name are IPOPT's, as they were when IPOPT was the default (e.g. ``solver:
+{options: {hessian: limited-memory}}``): ``auto`` then picks ``ipopt`` with them, whatever the shape. An
+explicitly named solver is used unchanged.
 """
 
 from __future__ import annotations
@@ -444,7 +446,8 @@ class AutoChoice:
         return f"solver: auto -> {self.name} ({self.reason})"
 
 
-def auto_choice(*, n_constraints: int, n_params: int, bounded: bool = True) -> AutoChoice:
+def auto_choice(*, n_constraints: int, n_params: int, bounded: bool = True,
+                options: dict[str, Any] | None = None) -> AutoChoice:
     """The ``auto`` rule (module docstring): the solver for a problem of this shape.
 
     Parameters
@@ -455,6 +458,9 @@ def auto_choice(*, n_constraints: int, n_params: int, bounded: bool = True) -> A
         Chart coordinates (the largest piece's, for a problem of several pieces).
     bounded : bool
         Whether the chart has finite box bounds (only the reason's wording depends on it).
+    options : dict, optional
+        Solver options given without a solver name: IPOPT's (module docstring), so the choice is ``ipopt``;
+        the options the rule sets come first, the given ones override them.
 
     Returns
     -------
@@ -462,6 +468,13 @@ def auto_choice(*, n_constraints: int, n_params: int, bounded: bool = True) -> A
     """
     if n_constraints < 0 or n_params < 0:
         raise ValueError(f"expected counts >= 0, got n_constraints={n_constraints}, n_params={n_params}")
+    if options:
+        rule = auto_choice(n_constraints=n_constraints, n_params=n_params, bounded=bounded)
+        given = ", ".join(f"{k} {v}" for k, v in options.items())
+        if rule.name == "ipopt":
+            return AutoChoice("ipopt", {**rule.options, **options},
+                              f"{n_constraints} constraint rows, the options given: {given}")
+        return AutoChoice("ipopt", dict(options), f"options given without a solver name are IPOPT's: {given}")
     if n_constraints == 0:
         return AutoChoice("nlopt:LD_LBFGS", {}, "bound-only chart" if bounded else "unconstrained chart")
     if n_params > AUTO_LARGE_PARAMS:
@@ -474,13 +487,14 @@ def auto_choice(*, n_constraints: int, n_params: int, bounded: bool = True) -> A
 def _auto_adapter(compiled, x0, lb, ub, *, options: dict, seed: int, params: np.ndarray) -> LocalResult:
     """``auto`` on one compiled problem: the rule on its rows and coordinates, then that solver's adapter."""
     bounded = bool(np.any(np.isfinite(lb)) or np.any(np.isfinite(ub)))
-    choice = auto_choice(n_constraints=compiled.n_cons, n_params=compiled.n_params, bounded=bounded)
+    choice = auto_choice(n_constraints=compiled.n_cons, n_params=compiled.n_params, bounded=bounded,
+                         options=options)
     opts = check_options(choice.name, choice.options)
     raw = SOLVERS[choice.name].adapter(compiled, x0, lb, ub, options=opts, seed=seed, params=params)
     return replace(raw, message=f"auto -> {choice.name}: {raw.message}")
 
 
-AUTO_SOLVER = SolverInfo(AUTO, _auto_adapter, {}, {}, True,
+AUTO_SOLVER = SolverInfo(AUTO, _auto_adapter, dict(SOLVERS["ipopt"].options), {}, True,
                          "the default: nlopt:LD_LBFGS without constraint rows, ipopt with them "
                          f"(limited-memory Hessian above {AUTO_LARGE_PARAMS} coordinates)")
 
@@ -499,9 +513,10 @@ def check_options(name: str, options: dict[str, Any] | None, *, n_constraints: i
     """The solver's options with defaults filled in; ValueError naming an unknown or bad option."""
     info = get_solver(name)
     out = dict(info.defaults)
-    if name == AUTO and options:
-        raise ValueError(f"solver auto takes no options (got {', '.join(map(str, options))}): name the solver to "
-                         "set them, e.g. ipopt or nlopt:LD_LBFGS")
+    if name == AUTO:  # options without a solver name are IPOPT's (auto_choice): checked as such, kept as given
+        if options:
+            check_options("ipopt", options, n_constraints=n_constraints)
+        return dict(options or {})
     for key, value in (options or {}).items():
         if key not in info.options:
             raise ValueError(f"unknown option {key!r} for solver {name} (allowed: {', '.join(info.options)})")
