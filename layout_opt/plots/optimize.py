@@ -16,7 +16,7 @@ _STATUS_COLOURS = {"converged": "tab:blue", "converged_inaccurate": "tab:cyan", 
 
 
 def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount=None, min_separation: float | None = None,
-                  keep_out=()) -> Figure:
+                  keep_out=(), units: str | None = None) -> Figure:
     """The layout in the view a designer uses for its mount (:mod:`layout_opt.plots.layout_views`).
 
     ``mount`` is a mount of the registry (:mod:`layout_opt.geometry.registry`, e.g. ``problem.mounting``),
@@ -26,6 +26,8 @@ def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount=None, m
     every face from outside; any other mount: orthographic top, front and side views). Each axis is an
     arrow of ``arrow`` a; ``min_separation`` [m] draws the separation circles, ``keep_out`` (direction,
     angle_deg) pairs the keep-out cones. The title's second line states the normalising length a.
+    The mount's drawing hook is given the layout (and ``units``, single / dual / triaxial; None: the mount
+    reads them from the layout): a board puts each part's footprint, turned by its orientation, on its face.
     """
     from ..geometry.registry import mount_from_fields
     from .layout_views import layout_view_figure
@@ -36,14 +38,15 @@ def layout_figure(layout, *, title: str = "", arrow: float = 0.45, mount=None, m
         mount = mount_from_fields(mount.get("mount", "sphere"), mount.get("size", layout.size),
                                   half_width=mount.get("half_width"), height=mount.get("height"),
                                   sites=mount.get("sites"))
-    return layout_view_figure(layout, mount.drawing(), title=title, arrow=arrow, min_separation=min_separation,
-                              keep_out=keep_out)
+    return layout_view_figure(layout, mount.drawing(layout, units), title=title, arrow=arrow,
+                              min_separation=min_separation, keep_out=keep_out)
 
 
 def starts_figure(result) -> Figure:
     """The objective value reached by every start (sorted), coloured by status; right: its distance to the
-    closed-form bound on a log scale (floored at 1e-16), or, for an objective without a bound (a weighted
-    objective with a term that has none), its distance to the best start.
+    problem's bound (named by what it is: :meth:`~layout_opt.geometry.registry.Mount.bound_kind`) on a log
+    scale (floored at 1e-16), or, for an objective without a bound (a weighted objective with a term that has
+    none), its distance to the best start.
 
     Starts without a finite feasible value (infeasible, failed) are never drawn as values: they are marked
     x in a strip labelled "no feasible value" below each panel. The bound line is always inside the
@@ -64,6 +67,8 @@ def starts_figure(result) -> Figure:
     values = [s.objective for s in good]
     best = values[0] if values else None
     bound = result.bound
+    # what the bound is (the mount's own, e.g. a board's relaxation, or the terms' closed form): the registries say
+    kind = prob.mounting.bound_kind(prob) if bound is not None else ""
     ref, ref_label = (bound, "bound") if bound is not None else (best, "best start")
     for status, colour in _STATUS_COLOURS.items():
         sel = [s for s in good if s.status == status]
@@ -79,7 +84,7 @@ def starts_figure(result) -> Figure:
                 st.scatter([xs[s.index] for s in sel], [0.0] * len(sel), marker="x", color=colour, s=36, zorder=3,
                            label=f"{status}, no feasible value" if st is strips[0] else None)
     if bound is not None and values:
-        ax.axhline(bound, color="k", linestyle="--", linewidth=1, label=f"closed-form bound {bound:.6f}")
+        ax.axhline(bound, color="k", linestyle="--", linewidth=1, label=f"{kind} {bound:.6f}")
         ax2.axhline(prob.certify_tol, color="tab:green", linestyle=":", linewidth=1.2,
                     label=f"certificate tolerance {prob.certify_tol:g}")
     if values:
@@ -95,7 +100,7 @@ def starts_figure(result) -> Figure:
     else:
         for a in (ax, ax2):
             a.text(0.5, 0.5, "no start reached a finite feasible value"
-                   + (f"\n(closed-form bound {bound:.6f})" if bound is not None else ""), transform=a.transAxes,
+                   + (f"\n({kind} {bound:.6f})" if bound is not None else ""), transform=a.transAxes,
                    ha="center", va="center", fontsize=9, color="tab:red")
             a.yaxis.set_major_locator(NullLocator())
     n = max(len(order), 1)
