@@ -22,7 +22,7 @@ from ..config.problem import load_problem_file
 from ..errors import InputError
 from ..export import EXPORT_FILES
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path
-from ..optimize import optimize, stationarity
+from ..optimize import FEAS_TOL, optimize, stationarity
 from ..optimize.serialize import result_dict, stationarity_dict
 from .export import write_layout_and_exports
 from ..optimize.worst_case import needs_exchange
@@ -43,7 +43,9 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, metavar="W",
                    help="worker processes (overrides the file); at most the CPU cores unless --force-workers")
     p.add_argument("--force-workers", action="store_true", help="allow more workers than CPU cores")
-    p.add_argument("--solver", metavar="NAME", help="solver (overrides the file), e.g. ipopt, nlopt:LD_SLSQP")
+    p.add_argument("--solver", metavar="NAME",
+                   help="solver (overrides the file): auto (the default: nlopt:LD_LBFGS without constraint rows, "
+                        "ipopt with them), or a solver's name, e.g. ipopt, nlopt:LD_SLSQP")
     p.add_argument("--reference", action="append", default=[], metavar="LAYOUT",
                    help="also evaluate this layout file as a start point (stationarity); repeatable")
     p.add_argument("--json", action="store_true", help="print result.json on stdout")
@@ -174,6 +176,8 @@ def _write(out: Path, result, data: dict, *, force: bool = False) -> None:
 
 
 def _summary(result, data: dict, out: Path) -> str:
+    from ..optimize import AutoChoice
+
     prob = result.problem
     where = prob.mounting.phrase
     sym = f", symmetry {prob.symmetry}" if prob.symmetry else ""
@@ -185,6 +189,8 @@ def _summary(result, data: dict, out: Path) -> str:
         lines.append(f"solver: exact enumeration of {k if k is not None else 'all'} selections in "
                      f"{result.time_s:.2f} s" + (" (PARTIAL)" if result.partial else ""))
     else:
+        if result.solver_requested == "auto":  # the door's choice, as auto_choice's line says it
+            lines.append(AutoChoice(result.solver, {}, result.solver_reason).line)
         lines.append(f"solver {result.solver}: {len(result.starts)}/{result.n_starts} starts in {result.time_s:.2f} s"
                      + (" (PARTIAL)" if result.partial else ""))
     counts: dict[str, int] = {}
@@ -228,16 +234,23 @@ def _summary(result, data: dict, out: Path) -> str:
         lines.append(f"bounding radius R = {facts['layout_bounding_radius']:.6g} m (mount "
                      f"{facts['mount_bounding_radius']:.6g} m); normalised by R: w_gdop {nz['w_gdop']:.6f}, "
                      f"gdop {nz['gdop']:.6f}")
+    tol_m = FEAS_TOL * prob.size  # the feasibility rule for lengths: short by at most 1e-7 a [m]
+
+    def short(v: float, sep: str) -> str:
+        if v > tol_m:
+            return f"{sep} VIOLATED by {v:.3g} m"
+        return f"{sep} short by {v:.2g} m, within the feasibility rule (1e-7 a = {tol_m:.2g} m)" if v > 0 else ""
+
     for key, rep in facts.get("mount_constraints", {}).items():
         if key == "min_separation":
             lines.append(f"min_separation {rep['required']:g} m: achieved {rep['achieved']:.6g} m"
-                         + (f", VIOLATED by {rep['violation']:.3g} m" if rep["violation"] > 1e-9 else ""))
+                         + short(rep["violation"], ","))
         elif key == "board":  # a board's outline, keep-outs and footprints (layout_opt.geometry.board)
             gaps = [f"{k['keep_out']} {k['nearest_gap'] * 1e3:.4g} mm" for k in rep["keep_outs"]]
             if "footprints" in rep:
                 gaps.append(f"footprints {rep['footprints']['nearest_gap'] * 1e3:.4g} mm")
             lines.append(f"board clearances (required {rep['clearance'] * 1e3:g} mm): " + ", ".join(gaps)
-                         + (f"; VIOLATED by {rep['violation']:.3g} m" if rep["violation"] > 1e-9 else ""))
+                         + short(rep["violation"], ";"))
         elif key == "keep_out":
             for cone in rep:
                 bad = " (VIOLATED)" if cone["violation_deg"] > 1e-7 else ""
