@@ -36,7 +36,8 @@ from .model import kernel
 from .terms import INDEX_TERMS, TERMS, TermContext
 
 __all__ = ["INDEX_NAMES", "EXTRA_TERMS", "TERM_NAMES", "index_traces", "extra_term_traces", "CompiledProblem",
-           "ConstraintRow", "compile_problem"]
+           "ConstraintRow", "compile_problem", "mapped_index_traces", "mapped_supported", "IndexKernel",
+           "MAPPED_MIN_N", "KERNEL_MIN_N"]
 
 INDEX_NAMES = INDEX_TERMS  # compiled together from one Schur complement (index_traces)
 # Terms beyond the GDOP indices (layout_opt.terms: sensitivity, worst_failure_gdop, rate_gdop, ...), each
@@ -209,6 +210,9 @@ class CompiledProblem:
     terms: Any = None
     term_names: tuple = ()
     solvers: dict = field(default_factory=dict, compare=False, repr=False)  # adapters' per-problem cache
+    mapped: bool = False
+    kernel: Any = field(default=None, compare=False, repr=False)
+    sx_build: Any = field(default=None, compare=False, repr=False)
 
     # -- parameters --------------------------------------------------------------------------------
     def params(self, params=None) -> np.ndarray:
@@ -249,11 +253,25 @@ class CompiledProblem:
 
     # -- evaluation --------------------------------------------------------------------------------
     def value(self, theta: np.ndarray, params=None) -> float:
+        if self.kernel is not None:
+            return self.kernel.value_grad(theta, self.bound_rows(params)[0])[0]
         return float(self.fg(theta, self.bound_rows(params)[0])[0])
 
     def value_grad(self, theta: np.ndarray, params=None) -> tuple[float, np.ndarray]:
+        """(objective, gradient (n_params,)): the numpy kernel where the problem has one (large N, see
+        :func:`compile_problem`), else the compiled CasADi function ``fg``."""
+        if self.kernel is not None:
+            return self.kernel.value_grad(theta, self.bound_rows(params)[0])
         f, g = self.fg(theta, self.bound_rows(params)[0])
         return float(f), np.asarray(g, dtype=float).ravel()
+
+    @property
+    def sx_nlp(self) -> dict:
+        """``nlp`` as SX expressions of theta (the verifier's symbolic Lagrangian needs SX): ``nlp`` itself,
+        or for a mapped build the same problem compiled the per-sensor way (built on first use)."""
+        if not self.mapped:
+            return self.nlp
+        return self.sx_build().nlp
 
     @property
     def hess(self):
@@ -310,10 +328,100 @@ def _builtin_terms(x, u, model: str, size: float, names, extra: dict) -> dict[st
     return tr
 
 
+# -- the mapped build: one per-unit function, mapped over the units --------------------------------------
+MAPPED_MIN_N = 192  # sphere problems of index terms with N >= this compile the mapped way (MX + map)
+KERNEL_MIN_N = 192  # ... and evaluate objective + gradient with the numpy kernel (faster than SX from ~192)
+
+
+def mapped_supported(param, names, extra: dict, builder=None) -> bool:
+    """Whether the objective and constraints are index terms of a sphere parameterisation (its units map
+    independently, :mod:`layout_opt.geometry.sphere`), with no term or constraint needing every X, U at once."""
+    from .geometry.sphere import SphereParameterisation
+
+    return (builder is None and type(param) is SphereParameterisation and set(names) <= set(INDEX_NAMES)
+            and not extra)
+
+
+def _unit_information(param, model: str):
+    """(unit function blk (per_point) -> upper triangle of h^T h summed over the unit's sensors, k).
+
+    H^T H = sum over units of the unit's rows' outer products: the one SX function, built once whatever N.
+    """
+    import casadi as ca
+
+    from .geometry.sphere import SphereParameterisation
+
+    one = SphereParameterisation(param.unit_size, param.size, param.units, param.axes)
+    blk = ca.SX.sym("blk", param.per_point)
+    x, u = one.symbolic(blk)
+    h = kernel.observation_columns(x, u, model)
+    k = int(h.shape[1])
+    hh = ca.mtimes(h.T, h)
+    fn = ca.Function("unit_information", [blk], [ca.vertcat(*[hh[a, b] for a, b in kernel.information_upper(k)])])
+    return fn, k
+
+
+def _information_traces(k: int):
+    """SX function: upper triangle of H^T H -> (p_gdop^2, w_gdop^2, gdop^2, vec Q^T Q) (the Schur complement
+    of :func:`layout_opt.model.kernel.effective_information`, from the assembled matrix)."""
+    import casadi as ca
+
+    v = ca.SX.sym("m", k * (k + 1) // 2)
+    m = kernel.information_from_upper(v, k)
+    if k > 6:
+        qtq = m[6:, 6:]
+        s = kernel.schur_information(m[:6, :6], m[:6, 6:], qtq)
+    else:
+        qtq, s = ca.SX(1, 1), m
+    tr = kernel.index_traces(s)
+    return ca.Function("information_traces", [v], [tr["p_gdop"], tr["w_gdop"], tr["gdop"], ca.vec(qtq)])
+
+
+def mapped_index_traces(param, model: str, theta) -> dict[str, Any]:
+    """{p_gdop, w_gdop, gdop, qtq} as MX of theta: the unit function mapped over the P units, summed, and the
+    traces of the sum. Graph size and memory are O(1) + O(P), compile time independent of N."""
+    import casadi as ca
+
+    unit, k = _unit_information(param, model)
+    summed = ca.sum2(unit.map(param.n_points)(ca.reshape(theta, param.per_point, param.n_points)))
+    p2, w2, g2, qtq = _information_traces(k)(summed)
+    return {"p_gdop": p2, "w_gdop": w2, "gdop": g2, "qtq": ca.reshape(qtq, k - 6, k - 6) if k > 6 else None}
+
+
+@dataclass(frozen=True)
+class IndexKernel:
+    """Objective sum_c w_c T_c (+ sum_i p_i T_i) of the index traces on the sphere, value and exact gradient in
+    numpy: the map and its pull-back (:mod:`layout_opt.geometry.sphere_kernel`), H (N x k), M = H^T H,
+    :func:`layout_opt.model.kernel.index_traces_grad`, dF/dH = 2 H dF/dM,
+    :func:`layout_opt.model.kernel.observation_columns_vjp`. O(N k^2) per call, no symbolic graph."""
+
+    param: Any
+    model: str
+    fixed: tuple  # (3,) weights of (p_gdop, w_gdop, gdop) with fixed weights
+    weight_terms: tuple  # for each weight parameter p_i, the index (0, 1, 2) of its term
+
+    def value_grad(self, theta, p) -> tuple[float, np.ndarray]:
+        from .geometry.sphere_kernel import sphere_forward, sphere_pullback
+
+        w = np.array(self.fixed, dtype=float)
+        p = np.asarray(p, dtype=float).ravel()
+        for i, t in enumerate(self.weight_terms):
+            w[t] += p[i]
+        x, u, tape = sphere_forward(self.param, theta)
+        h = kernel.observation_columns(x, u, self.model)
+        try:
+            _, f, wm = kernel.index_traces_grad(h.T @ h, w)
+        except np.linalg.LinAlgError:
+            return math.nan, np.full(self.param.n_params, math.nan)
+        xbar, ubar = kernel.observation_columns_vjp(x, u, self.model, 2.0 * (h @ wm))
+        return f, sphere_pullback(self.param, tape, xbar, ubar)
+
+
 @functools.lru_cache(maxsize=64)
 def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
                     constraints: tuple[tuple[str, float], ...], extras: tuple = (), *,
-                    weights: tuple[str, ...] = (), bounds: tuple[str, ...] = (), builder=None) -> CompiledProblem:
+                    weights: tuple[str, ...] = (), bounds: tuple[str, ...] = (), builder=None,
+                    mapped: bool | None = None) -> CompiledProblem:
     """Build and compile sum_k w_k T_k + sum_j p_j T_j subject to T_i - p_i <= 0, T_l - max_l^2 <= 0, ...
 
     Parameters
@@ -335,6 +443,13 @@ def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
         Terms with parametric bounds T <= p[len(weights) + i] (rows c = T - p, first in c).
     builder : hashable callable, optional
         ``builder(X, U, names) -> {name: SX}``: the term expressions (default: the built-in terms).
+    mapped : bool, optional
+        The mapped build (:func:`mapped_index_traces`: CasADi MX, one per-unit SX function mapped over the
+        units, compile time and memory linear in N, IPOPT's exact Hessian through the map) instead of one SX
+        expression of all N sensors. Default: where :func:`mapped_supported` and N >= ``MAPPED_MIN_N``, so
+        every smaller problem keeps the SX build and its results bit for bit. From N >= ``KERNEL_MIN_N``
+        :meth:`CompiledProblem.value_grad` uses the numpy kernel (:class:`IndexKernel`), which is faster
+        than CasADi's virtual machine there. True where not supported is a ValueError.
 
     Cached per process (all arguments are hashable frozen data), so a worker compiles once and a
     Pareto front, whose weights and bounds are parameters, compiles once.
@@ -342,25 +457,36 @@ def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
     import casadi as ca
 
     extra = dict(extras)
-    theta = ca.SX.sym("theta", param.n_params)
-    n_w, n_b = len(weights), len(bounds)
-    p = ca.SX.sym("p", n_w + n_b)
-    x, u = param.symbolic(theta)
     names = sorted({k for k, _ in objective} | {k for k, _ in constraints} | set(weights) | set(bounds))
-    if builder is None:
+    supported = mapped_supported(param, names, extra, builder)
+    if mapped is None:
+        mapped = supported and int(param.n) >= MAPPED_MIN_N
+    elif mapped and not supported:
+        raise ValueError("the mapped build needs a sphere parameterisation and index terms only "
+                         f"({', '.join(INDEX_NAMES)}), without extras; got terms {names}, extras {sorted(extra)}")
+    sym = ca.MX if mapped else ca.SX
+    theta = sym.sym("theta", param.n_params)
+    n_w, n_b = len(weights), len(bounds)
+    p = sym.sym("p", n_w + n_b)
+    x = u = None  # the mapped build has no N x 3 matrices (extras, which need them, are not supported there)
+    if mapped:
+        tr = idx = mapped_index_traces(param, model, theta)
+    elif builder is None:
+        x, u = param.symbolic(theta)
         tr = _builtin_terms(x, u, model, param.size, names, extra)
         idx = tr
     else:
+        x, u = param.symbolic(theta)
         tr = builder(x, u, tuple(names))
         idx = {k: tr[k] for k in INDEX_NAMES if k in tr}
         if len(idx) < len(INDEX_NAMES) or "qtq" not in tr:
             idx = index_traces(x, u, model)
     parts_f = [w * tr[name] for name, w in objective] + [p[i] * tr[name] for i, name in enumerate(weights)]
-    f = sum(parts_f, ca.SX(0))
+    f = sum(parts_f, sym(0))
     grad = ca.gradient(f, theta)
     fg = ca.Function("fg", [theta, p], [f, grad])
     traces = ca.Function("traces", [theta], [ca.vertcat(*[idx[k] for k in INDEX_NAMES])])
-    qtq = idx["qtq"] if idx.get("qtq") is not None else ca.SX(1, 1)
+    qtq = idx["qtq"] if idx.get("qtq") is not None else sym(1, 1)
     qtq_f = ca.Function("qtq", [theta], [qtq])
     terms = ca.Function("terms", [theta], [ca.vertcat(*[tr[k] for k in names])])
     parts = [tr[name] for name in bounds]  # g <= p (nlp_upper); c = g - p
@@ -379,18 +505,32 @@ def compile_problem(param, model: str, objective: tuple[tuple[str, float], ...],
         mc = extra["mount"]
         parts.append(mc.sx(x))
         rows += [ConstraintRow(*r) for r in mc.row_info(int(x.shape[0]))]
-    g = ca.vertcat(*parts) if parts else ca.SX(0, 1)
+    g = ca.vertcat(*parts) if parts else sym(0, 1)
     n_cons = int(g.shape[0])
-    offset = ca.vertcat(p[n_w:], ca.SX(n_cons - n_b, 1)) if n_b else ca.SX(n_cons, 1)
+    offset = ca.vertcat(p[n_w:], sym(n_cons - n_b, 1)) if n_b else sym(n_cons, 1)
     if len(rows) != n_cons:  # pragma: no cover - a constraint family without row information
         raise AssertionError(f"{n_cons} constraint rows but {len(rows)} row descriptions (each row needs a "
                              "kind, label and scale: MountConstraints.row_info must follow MountConstraints.sx)")
     cons = ca.Function("cons", [theta, p], [g - offset, ca.jacobian(g, theta)]) if n_cons else None
+    fast = None
+    sx_build = None
+    if mapped:
+        order = {k: i for i, k in enumerate(INDEX_NAMES)}
+        fixed = [0.0, 0.0, 0.0]
+        for name, w in objective:
+            fixed[order[name]] += float(w)
+        if int(param.n) >= KERNEL_MIN_N:
+            fast = IndexKernel(param, str(model), tuple(fixed), tuple(order[k] for k in weights))
+
+        def sx_build():
+            return compile_problem(param, model, objective, constraints, extras, weights=weights, bounds=bounds,
+                                   mapped=False)
     return CompiledProblem(
         n_params=param.n_params, fg=fg, cons=cons, traces=traces, qtq_eig=qtq_f,
         nlp={"x": theta, "p": p, "f": f, "g": g}, n_cons=n_cons, rows=tuple(rows), n_p=n_w + n_b,
         p_names=tuple(f"weight {k}" for k in weights) + tuple(f"bound {k}" for k in bounds),
         p_default=(1.0,) * n_w + (math.inf,) * n_b, terms=terms, term_names=tuple(names),
+        mapped=bool(mapped), kernel=fast, sx_build=sx_build,
     )
 
 

@@ -281,12 +281,13 @@ def _functions(problem: DesignProblem, piece: SubProblem) -> dict[str, Any]:
 
     param, model = piece.param, piece.model
     compiled = problem.compile(piece)
-    th = compiled.nlp["x"]
+    nlp = compiled.sx_nlp  # SX expressions (a mapped build's MX graph has no symbolic X, U)
+    th = nlp["x"]
     x, u = param.symbolic(th)
     x = ca.SX(x)
     emb = ca.vertcat(ca.vec(x), ca.vec(u))
     lam = ca.SX.sym("lam", compiled.n_cons)
-    lag = compiled.nlp["f"] + (ca.dot(lam, compiled.nlp["g"]) if compiled.n_cons else 0)
+    lag = nlp["f"] + (ca.dot(lam, nlp["g"]) if compiled.n_cons else 0)
     hl, _ = ca.hessian(lag, th)
     # effective information S = J^T (I - P_Q) J, its 21 upper-triangle entries
     s, _, _, _ = kernel.effective_information(kernel.six_columns_of(x, u), kernel.nuisance_columns_of(x, u, model))

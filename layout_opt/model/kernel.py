@@ -46,6 +46,11 @@ __all__ = [
     "index_traces",
     "rate_block_trace",
     "TRACE_NAMES",
+    "schur_information",
+    "information_upper",
+    "information_from_upper",
+    "observation_columns_vjp",
+    "index_traces_grad",
 ]
 
 SIX_UNKNOWNS = ("f_x", "f_y", "f_z", "alpha_x", "alpha_y", "alpha_z")
@@ -192,8 +197,8 @@ def ops_for(*arrays: Any):
 def cross_rows(a, b, ops=None):
     """Row-wise cross product a_i x b_i of two (N, 3) matrices."""
     ops = ops or ops_for(a, b)
-    if ops is _NUMPY:
-        return np.cross(a, b)
+    if ops is _NUMPY:  # numpy.cross's operations, written out (its broadcasting machinery costs ~3x)
+        return _cross_fast(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
     c = ops.col
     return ops.hcat([
         c(a, 1) * c(b, 2) - c(a, 2) * c(b, 1),
@@ -305,7 +310,112 @@ def effective_information(j, q, *, rtol: float = 1e-9):
         return s, None, None, None
     jq = ca.mtimes(j.T, q)
     qtq = ca.mtimes(q.T, q)
-    return s - ca.mtimes(jq, ca.solve(qtq, jq.T)), None, None, qtq
+    return schur_information(s, jq, qtq), None, None, qtq
+
+
+def schur_information(jtj, jq, qtq):
+    """S = J^T J - J^T Q (Q^T Q)^-1 Q^T J from the blocks of H^T H (CasADi: the one Schur formula)."""
+    import casadi as ca
+
+    return jtj - ca.mtimes(jq, ca.solve(qtq, jq.T))
+
+
+def information_upper(k: int) -> tuple[tuple[int, int], ...]:
+    """The (row, column) pairs of the upper triangle of a k x k symmetric matrix, row by row."""
+    return tuple((a, b) for a in range(k) for b in range(a, k))
+
+
+def information_from_upper(v, k: int):
+    """The symmetric k x k CasADi matrix whose upper triangle (:func:`information_upper` order) is v."""
+    import casadi as ca
+
+    m = type(v)(k, k) if not isinstance(v, ca.DM) else ca.DM(k, k)
+    for e, (a, b) in enumerate(information_upper(k)):
+        m[a, b] = v[e]
+        if a != b:
+            m[b, a] = v[e]
+    return m
+
+
+# -- numpy gradients (the hand-written reverse mode of the fast kernels) ------------------------------
+def _cross_fast(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise a x b of (N, 3) arrays, written out (numpy.cross's broadcasting machinery costs more)."""
+    out = np.empty(a.shape)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
+def observation_columns_vjp(x: np.ndarray, u: np.ndarray, model: str, hbar: np.ndarray):
+    """(dF/dX, dF/dU), both (N, 3), from dF/dH (N, k) with H = :func:`observation_columns` (x, u, model).
+
+    Row by row: J = [u, x x u], so c . d(x x u) = dx . (u x c) + du . (c x x); a squared-rate column
+    u_j x_j - u.x gives s (u_j dx_j + x_j du_j - u.dx - x.du); a product column u_j x_k + u_k x_j gives
+    q (u_j dx_k + x_k du_j + u_k dx_j + x_j du_k).
+    """
+    spec = model_spec(model)
+    ubar = np.array(hbar[:, 0:3], dtype=float)
+    c = hbar[:, 3:6]
+    xbar = _cross_fast(u, c)
+    ubar += _cross_fast(c, x)
+    if spec.rate_columns:
+        qbar = np.zeros((x.shape[0], 6))
+        qbar[:, list(spec.rate_columns)] = hbar[:, 6:]
+        s = qbar[:, :3]
+        tot = np.sum(s, axis=1, keepdims=True)
+        ubar += s * x - tot * x
+        xbar += s * u - tot * u
+        for col, (j, k) in enumerate(PAIRS):
+            q = qbar[:, 3 + col]
+            ubar[:, j] += q * x[:, k]
+            ubar[:, k] += q * x[:, j]
+            xbar[:, k] += q * u[:, j]
+            xbar[:, j] += q * u[:, k]
+    return xbar, ubar
+
+
+def index_traces_grad(m: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
+    """The three squared indices of H^T H = M (k x k) and the gradient of sum_c w_c T_c with respect to M.
+
+    S = M_11 - M_1q M_qq^-1 M_q1 (6 x 6, the same Schur complement as the CasADi path), T = (tr (S_ff)^-1,
+    tr (S_aa)^-1, tr S^-1) (``TRACE_NAMES`` order). With G = dF/dS (d tr A^-1 = -tr A^-2 dA on each block)
+    and K = M_1q M_qq^-1: dS = dM_11 - dM_1q K^T - K dM_q1 + K dM_qq K^T, so dF/dM = Z G Z^T with
+    Z = [I_6; -K^T] (k x 6).
+
+    Parameters
+    ----------
+    m : (k, k) array
+    weights : (3,) array
+        w_c of (p_gdop, w_gdop, gdop).
+
+    Returns
+    -------
+    (traces (3,), F = w . traces, dF/dM (k, k), symmetric)
+
+    Raises numpy.linalg.LinAlgError where S or M_qq is singular.
+    """
+    k = m.shape[0]
+    if k > 6:
+        kq = np.linalg.solve(m[6:, 6:], m[6:, :6]).T  # K = M_1q M_qq^-1 (M_qq symmetric)
+        s = m[:6, :6] - kq @ m[6:, :6]
+    else:
+        s = m
+    s = 0.5 * (s + s.T)
+    ff = np.linalg.inv(s[:3, :3])
+    aa = np.linalg.inv(s[3:, 3:])
+    si = np.linalg.inv(s)
+    tr = np.array([np.trace(ff), np.trace(aa), np.trace(si)])
+    g = np.zeros((6, 6))
+    g[:3, :3] -= weights[0] * (ff @ ff)
+    g[3:, 3:] -= weights[1] * (aa @ aa)
+    g -= weights[2] * (si @ si)
+    if k > 6:
+        z = np.vstack([np.eye(6), -kq.T])
+        w = z @ g @ z.T
+    else:
+        w = g
+    return tr, float(weights @ tr), w
 
 
 def index_traces(s) -> dict[str, Any]:
