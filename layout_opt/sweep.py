@@ -139,6 +139,52 @@ class SweepResult:
     workers: int
     executor: str
     time_s: float
+    execution: str = ""  # why inline or a pool (workers="auto": :func:`choose_execution`)
+
+
+# -- inline or a pool ----------------------------------------------------------------------------------------
+POOL_STARTUP_S = 2.0  # wall time for a spawn pool's workers to start and import numpy, scipy, CasADi, the package
+_COMPILE_S_N12 = 0.15  # compile of one problem at N = 12 (SX, exact Hessian) [s]
+_START_S_N12 = 0.05  # one start on one piece at N = 12 [s]
+
+
+def estimate_task_s(task: SweepTask) -> float:
+    """A rough estimate of one problem's inline time [s]: (compile + starts x pieces x one start) (N / 12)^2
+    (constants from 12 small sphere problems, 4 starts: 3.8 s inline on this project's 2-core machine; only the
+    order matters)."""
+    prob = task.problem
+    try:
+        pieces = max(1, len(prob.subproblems()))
+    except Exception:  # noqa: BLE001 - an estimate: a problem whose pieces cannot be listed counts as one
+        pieces = 1
+    return (_COMPILE_S_N12 + task.starts * pieces * _START_S_N12) * (prob.n / 12.0) ** 2
+
+
+def choose_execution(tasks, workers: int) -> tuple[int, str]:
+    """(workers to use, the reason in words) for ``workers="auto"`` with a pool of at most ``workers``.
+
+    A pool of w workers saves at most W (1 - 1/w) of the estimated inline work W (:func:`estimate_task_s`)
+    and costs ``POOL_STARTUP_S`` of start-up: inline unless the saving is above twice the start-up (the estimate
+    is rough) and there are at least two problems.
+    """
+    total = sum(estimate_task_s(t) for t in tasks)
+    w = max(1, min(int(workers), len(tasks)))
+    saving = total * (1.0 - 1.0 / w)
+    what = f"estimated work {total:.3g} s for {len(tasks)} problems"
+    if w < 2 or saving <= 2.0 * POOL_STARTUP_S:
+        return 1, (f"inline: {what}; a pool of {max(w, 2)} workers would save at most {total * 0.5:.3g} s against "
+                   f"~{POOL_STARTUP_S:g} s of worker start-up")
+    return w, f"process pool of {w} workers: {what}, saving up to {saving:.3g} s against ~{POOL_STARTUP_S:g} s start-up"
+
+
+def auto_workers() -> int:
+    """Pool size for ``workers="auto"``: the usable cores (at least 1)."""
+    import os
+
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover
+        return max(1, os.cpu_count() or 1)
 
 
 def sweep_from_mapping(data: dict[str, Any], *, file: str | None = None, base_dir: Path | None = None) -> SweepSpec:
@@ -221,16 +267,22 @@ def run_sweep(spec: SweepSpec, *, workers: int = 1, executor: cf.Executor | None
     Parameters
     ----------
     spec : SweepSpec
-    workers : int
-        Processes of the default pool (1 = inline, no pool). Ignored when ``executor`` is given.
+    workers : int or "auto"
+        Processes of the default pool (1 = inline, no pool). ``"auto"``: inline when the estimated work is too
+        small to pay for worker start-up, else a pool of the usable cores (:func:`choose_execution`; the reason
+        is ``SweepResult.execution``). Ignored when ``executor`` is given.
     executor : concurrent.futures.Executor, optional
         Any executor with ``submit`` (a Dask or Ray executor works the same way; not needed otherwise).
         It is not shut down here.
     progress : callable, optional
         ``progress(done, total, row)`` after each finished problem.
     """
-    if workers < 1:
-        raise ValueError(f"workers must be >= 1, got {workers}")
+    execution = ""
+    if workers == "auto":
+        workers, execution = (1, "inline: one worker") if executor is not None else \
+            choose_execution(spec.tasks, auto_workers())
+    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
+        raise ValueError(f"workers must be an integer >= 1 or 'auto', got {workers!r}")
     t0 = time.perf_counter()
     # largest problems first: better load balance on a pool (the rows are re-ordered afterwards)
     order = sorted(spec.tasks, key=lambda t: -t.problem.n)
@@ -268,9 +320,11 @@ def run_sweep(spec: SweepSpec, *, workers: int = 1, executor: cf.Executor | None
                 with interrupt.deferred(raise_on_exit=False):
                     ex.shutdown(wait=True, cancel_futures=True)
     rows.sort(key=lambda r: r.index)
+    if not execution:
+        execution = f"{kind}: as asked (workers={workers})" if executor is None else f"{kind}: as given"
     return SweepResult(name=spec.name, description=spec.description, rows=tuple(rows),
                        workers=1 if executor is None and workers == 1 else workers, executor=kind,
-                       time_s=time.perf_counter() - t0)
+                       time_s=time.perf_counter() - t0, execution=execution)
 
 
 def _terminate_workers(ex: cf.ProcessPoolExecutor) -> None:

@@ -216,3 +216,44 @@ def _fallback_times(out: dict, repeats: int, starts: int, seed: int, task_sums: 
 def memory_probe(*, quick: bool = False) -> None:
     """The sweep's largest task, inline (for the tracemalloc pass; workers are other processes)."""
     _solve(fallback_problems(quick=quick)[0], 2 if quick else 4, 0)
+
+
+# -- inline or a pool for a small sweep (sweep.choose_execution) --------------------------------------------
+SMALL12 = {
+    "name": "small12",
+    "description": "12 small problems: single free and tangent axes on the sphere, N = 9..14, model 6",
+    "base": {"name": "b", "n": 12, "size": 0.035, "units": "single", "axes": "free", "model": "6"},
+    "solver": {"name": "ipopt", "starts": 4, "seed": 0},
+    "families": [{"label": "free", "n": [9, 10, 11, 12, 13, 14]},
+                 {"label": "tangent", "set": {"axes": "tangent"}, "n": [9, 10, 11, 12, 13, 14]}],
+}
+
+
+def run_small_sweep_choice(*, quick: bool = False) -> dict:
+    """The 12-problem sweep inline, with a 2-worker spawn pool and with ``workers="auto"``: wall times (pool
+    start-up included), the automatic choice and its reason; rows compared (the result must not depend on it).
+
+    ``quick`` uses 2 starts per problem instead of 4.
+    """
+    from ..sweep import run_sweep, sweep_from_mapping
+    from ..symbolic import compile_problem
+
+    data = {**SMALL12, "solver": {**SMALL12["solver"], "starts": 2 if quick else 4}}
+    spec = sweep_from_mapping(data)
+    out: dict = {"problems": len(spec.tasks), "starts_per_problem": data["solver"]["starts"]}
+    keys = {}
+    for label, workers in (("inline", 1), ("2_workers", 2), ("auto", "auto")):
+        compile_problem.cache_clear()
+        t0 = time.perf_counter()
+        res = run_sweep(spec, workers=workers)
+        out[f"time_s_{label}"] = time.perf_counter() - t0
+        out[f"executor_{label}"] = res.executor
+        keys[label] = [(r.name, round(r.gdop, 9)) for r in res.rows]
+    out["auto_execution"] = res.execution
+    out["auto_choice"] = "inline" if res.executor == "inline" else "pool"
+    out["rows_agree"] = keys["inline"] == keys["2_workers"] == keys["auto"]
+    out["sweep_small12_inline_s"] = out["time_s_inline"]
+    out["sweep_small12_2_workers_s"] = out["time_s_2_workers"]
+    out["sweep_small12_auto_s"] = out["time_s_auto"]
+    out["sweep_small12_auto_choice"] = out["auto_choice"]
+    return out

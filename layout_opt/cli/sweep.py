@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import argparse
-from dataclasses import asdict
+import sys
+from dataclasses import asdict, replace
 from pathlib import Path
 
 from ..errors import InputError
@@ -19,15 +20,24 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--force", action="store_true",
                    help="write into an existing --out directory that is not a layout-opt result directory "
                         "(its other files are kept)")
-    p.add_argument("--workers", type=int, default=1, metavar="W", help="worker processes (default 1)")
+    p.add_argument("--workers", default="auto", metavar="W",
+                   help="worker processes, or auto (default): inline when the estimated work is too small to "
+                        "pay for worker start-up, else a pool of the usable cores; the choice is printed and "
+                        "recorded in sweep.json")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
 
 def run(args: argparse.Namespace) -> int:
     from ..sweep import load_sweep, run_sweep
 
-    if args.workers < 1:
-        raise InputError(f"--workers: expected an integer >= 1, got {args.workers}")
+    workers = args.workers
+    if workers != "auto":
+        try:
+            workers = int(workers)
+        except ValueError:
+            workers = 0
+        if workers < 1:
+            raise InputError(f"--workers: expected an integer >= 1 or auto, got {args.workers}")
     spec = load_sweep(args.sweep)
     out = Path(args.out) if args.out else Path("results") / "sweep" / spec.name
     check_output_dir(out, force=args.force)
@@ -37,11 +47,21 @@ def run(args: argparse.Namespace) -> int:
         mark = "certified" if row.certified else f"gap {row.gap:.3g}" if row.gap is not None else "no bound"
         bar.update(done, note=f"last {row.name}: gdop {row.gdop:.6f} ({mark}), {row.time_s:.1f} s")
 
+    if workers == "auto":
+        from ..sweep import auto_workers, choose_execution
+
+        workers, why = choose_execution(spec.tasks, auto_workers())
+        if not args.quiet:
+            print(f"sweep execution: {why}", file=sys.stderr)
+    else:
+        why = ""
     with bar:
-        result = run_sweep(spec, workers=args.workers, progress=progress)
+        result = run_sweep(spec, workers=workers, progress=progress)
+    if why:
+        result = replace(result, execution=why)
     write_sweep(out, result, force=args.force)
     n_cert = sum(r.certified for r in result.rows)
-    print(f"sweep {result.name}: {len(result.rows)} problems in {result.time_s:.1f} s ({result.executor}); "
+    print(f"sweep {result.name}: {len(result.rows)} problems in {result.time_s:.1f} s ({result.execution}); "
           f"{n_cert} certified global optima; written: {out}/table.csv, table.md, gdop_vs_n.png, sweep.json")
     return 0
 
@@ -64,6 +84,6 @@ def write_sweep(out: Path, result, *, force: bool = False) -> None:
                 (tmp / "layouts").mkdir(exist_ok=True)
                 atomic_write_text(tmp / "layouts" / f"{r.name}.yaml", dump_yaml(lay))
         data = {"name": result.name, "description": result.description, "workers": result.workers,
-                "executor": result.executor, "time_s": result.time_s, "rows": rows}
+                "executor": result.executor, "execution": result.execution, "time_s": result.time_s, "rows": rows}
         atomic_write_text(tmp / "sweep.json", dump_json(data))
         save_figure(gdop_vs_n_figure(result), tmp / "gdop_vs_n.png")
