@@ -24,7 +24,8 @@ from layout_opt.model import Layout, evaluate_model, gdop_indices, six_columns
 # the test suite's smallest setting: the same keys as --quick, one repeat, a 2-problem sweep
 TINY = {"indices": {"repeats": 1, "min_batch_s": 0.0}, "optimizer": {"repeats": 1},
         "sweep": {"max_problems": 2}, "mc": {"repeats": 1},
-        "redundancy": {"stride": 500, "repeats": 1, "reports": False}}
+        "redundancy": {"stride": 500, "repeats": 1, "reports": False},
+        "scale": {"solve_n": 192, "index_n": 192}, "startup": {"repeats": 1, "sweep_problems": 2}}
 
 
 def _central_grad(f, x, h=1e-6):

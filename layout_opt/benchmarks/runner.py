@@ -10,6 +10,10 @@ Items (the issue's numbering):
 5. memory of each, measured by :func:`layout_opt.benchmarks.memory.run_isolated`
 6. ``redundancy`` :func:`layout_opt.benchmarks.redundancy.run_redundancy_benchmark` (batched failure analysis
    against the rank loop, and the report times)
+7. ``scale``     :func:`layout_opt.benchmarks.scale.run_scale_benchmark` (N = 384 solved and certified, index +
+   gradient at N = 768 on the optimiser's path)
+8. ``startup``   :func:`layout_opt.benchmarks.startup.run_startup_benchmark` (CLI start-up CPU, the 12-problem
+   sweep inline vs 2 workers and the automatic choice)
 
 The object holds flat, stable figure names at the top level (``FIGURES`` lists them with their
 meaning; later versions compare with them), the machine (cores, CPU model, memory, library versions,
@@ -35,7 +39,7 @@ __all__ = ["run_bench", "machine_info", "render_table", "render_markdown", "figu
            "optimizer_item", "mc_item", "ITEMS"]
 
 SCHEMA = "layout-opt-bench/1"
-ITEMS = ("indices", "optimizer", "sweep", "mc", "redundancy")
+ITEMS = ("indices", "optimizer", "sweep", "mc", "redundancy", "scale", "startup")
 # One BLAS thread per process unless the user set otherwise: on a shared 2-core machine a multi-threaded
 # OpenBLAS spinning against other processes made scipy's SLSQP ~10x slower per evaluation (measured:
 # 1.3 ms vs 0.13 ms at load 5), which would inflate the baseline and every ratio against it.
@@ -145,6 +149,8 @@ _TARGETS = {
     "mc": ("layout_opt.benchmarks.runner:mc_item", "layout_opt.benchmarks.runner:mc_probe"),
     "redundancy": ("layout_opt.benchmarks.redundancy:run_redundancy_benchmark",
                    "layout_opt.benchmarks.redundancy:memory_probe"),
+    "scale": ("layout_opt.benchmarks.scale:run_scale_benchmark", "layout_opt.benchmarks.scale:memory_probe"),
+    "startup": ("layout_opt.benchmarks.startup:run_startup_benchmark", "layout_opt.benchmarks.startup:memory_probe"),
 }
 
 
@@ -260,8 +266,40 @@ def _redundancy_figures(r: dict) -> dict:
                                                    "redundancy_patterns": r["patterns"]}
 
 
+_SCALE_KEYS = ("scale_solve_s_n384", "scale_certified_n384", "scale_solver_n384", "scale_compile_s_n384")
+_INDEX_GRAD_KEYS = tuple(f"index_grad_{k}_n768_m{m}" for m in ("6", "12") for k in (
+    "calls_per_s_optimizer", "calls_per_s_numpy", "calls_per_s_sx", "optimizer_vs_numpy", "optimizer_vs_sx"))
+
+
+def _scale_figures(r: dict) -> dict:
+    s = r["solve_n384"]
+    out = {"scale_solve_s_n384": s["time_s"], "scale_certified_n384": s["certified"],
+           "scale_solver_n384": s["solver"], "scale_compile_s_n384": s["compile_s"]}
+    per = r["index_grad_n768"]["per_model"]
+    for m in ("6", "12"):
+        d = per.get(m)
+        for k in ("optimizer", "numpy", "sx"):
+            out[f"index_grad_calls_per_s_{k}_n768_m{m}"] = None if d is None else d[k]["calls_per_s"]
+        out[f"index_grad_optimizer_vs_numpy_n768_m{m}"] = None if d is None else d["optimizer_vs_numpy"]
+        out[f"index_grad_optimizer_vs_sx_n768_m{m}"] = None if d is None else d["optimizer_vs_sx"]
+    return out
+
+
+_STARTUP_KEYS = ("cli_startup_s", "cli_cpu_s_help", "cli_cpu_s_evaluate", "sweep_small12_inline_s",
+                 "sweep_small12_2_workers_s", "sweep_small12_auto_s", "sweep_small12_auto_choice")
+
+
+def _startup_figures(r: dict) -> dict:
+    sw = r["sweep_choice"]
+    return {"cli_startup_s": r["cli_startup_s"], "cli_cpu_s_help": r["cpu_s_help"],
+            "cli_cpu_s_evaluate": r["cpu_s_evaluate"], "sweep_small12_inline_s": sw["time_s_inline"],
+            "sweep_small12_2_workers_s": sw["time_s_2_workers"], "sweep_small12_auto_s": sw["time_s_auto"],
+            "sweep_small12_auto_choice": sw["auto_choice"]}
+
+
 _FIGURES = {"indices": _index_figures, "optimizer": _optimizer_figures, "sweep": _sweep_figures,
-            "mc": _mc_figures, "redundancy": _redundancy_figures}
+            "mc": _mc_figures, "redundancy": _redundancy_figures, "scale": _scale_figures,
+            "startup": _startup_figures}
 
 
 def _memory_figures(item: str, mem: dict) -> dict:
@@ -288,6 +326,7 @@ def figure_names() -> list[str]:
               "sweep_parallel_efficiency", "sweep_problems"]
     names += list(_MC_KEYS) + ["mc_loop_rate_n12", "mc_floor_rate_n12"]
     names += list(_REDUNDANCY_KEYS) + ["redundancy_agree", "redundancy_patterns"]
+    names += list(_SCALE_KEYS) + list(_INDEX_GRAD_KEYS) + list(_STARTUP_KEYS)
     for item in ITEMS:
         names += list(_memory_figures(item, {"rss_peak_mib": 0, "rss_item_mib": 0, "children_rss_peak_mib": 0,
                                              "tracemalloc_peak_mib": 0}))
@@ -451,6 +490,30 @@ def render_table(d: dict) -> str:
                  f"{_fmt(d['redundancy_speedup_vs_rank_loop'])} (target {red['targets']['speedup_vs_rank_loop']:g})")
     lines.append(f"   full report (layout-opt redundancy): N = 24 {_fmt(d['redundancy_report_s_n24'])} s, "
                  f"N = 96 {_fmt(d['redundancy_report_s_n96'])} s (target < {red['targets']['report_s_n96']:g} s)")
+    lines.append("")
+    sc = d["items"]["scale"]
+    sv = sc["solve_n384"]
+    lines.append(f"7. scale: {sv['problem']} (N = {sv['n']}, model {sv['model']}), {sv['starts']} starts, "
+                 f"{sv['solver']}, cold: {_fmt(d['scale_solve_s_n384'])} s "
+                 f"(compile {_fmt(d['scale_compile_s_n384'])} s, mapped build {_fmt(sv['mapped_build'])}), "
+                 f"certified {_fmt(d['scale_certified_n384'])} (target < 60 s)")
+    ig = sc["index_grad_n768"]
+    for m in ig["models"]:
+        lines.append(f"   index + gradient N = {ig['n']}, model {m}, calls/s: optimiser path "
+                     f"{_fmt(d[f'index_grad_calls_per_s_optimizer_n768_m{m}'])}, numpy path (plain chart) "
+                     f"{_fmt(d[f'index_grad_calls_per_s_numpy_n768_m{m}'])}, previous SX build "
+                     f"{_fmt(d[f'index_grad_calls_per_s_sx_n768_m{m}'])}: optimiser / numpy "
+                     f"{_fmt(d[f'index_grad_optimizer_vs_numpy_n768_m{m}'])} (target >= 1), optimiser / SX "
+                     f"{_fmt(d[f'index_grad_optimizer_vs_sx_n768_m{m}'])}")
+    lines.append("")
+    st = d["items"]["startup"]
+    lines.append(f"8. start-up CPU (median of {st['repeats']}): layout-opt --help {_fmt(d['cli_cpu_s_help'])} s, "
+                 f"evaluate {_fmt(d['cli_cpu_s_evaluate'])} s: cli_startup_s = {_fmt(d['cli_startup_s'])} "
+                 f"(target < {st['target_cli_startup_s']:g} s)")
+    sw = st["sweep_choice"]
+    lines.append(f"   sweep of {sw['problems']} small problems ({sw['starts_per_problem']} starts): inline "
+                 f"{_fmt(d['sweep_small12_inline_s'])} s, 2 workers {_fmt(d['sweep_small12_2_workers_s'])} s; "
+                 f"auto chose {d['sweep_small12_auto_choice']} ({sw['auto_execution']})")
     return "\n".join(lines) + "\n"
 
 

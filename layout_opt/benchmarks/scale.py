@@ -95,10 +95,10 @@ def run_index_grad_n768(*, n: int = 768, models=("6", "12"), quick: bool = False
     return out
 
 
-def run_scale_benchmark(*, quick: bool = False) -> dict:
-    """Both measurements, and the flat figures ``scale_*`` (see :func:`layout_opt.benchmarks.runner`)."""
-    solve = run_solve_n384()
-    idx = run_index_grad_n768(quick=quick, models=("6",) if quick else ("6", "12"))
+def run_scale_benchmark(*, quick: bool = False, solve_n: int = 384, index_n: int = 768) -> dict:
+    """Both measurements (quick: model 6 only for the index); ``solve_n``, ``index_n`` smaller for tests."""
+    solve = run_solve_n384(n=solve_n)
+    idx = run_index_grad_n768(n=index_n, quick=quick, models=("6",) if quick else ("6", "12"))
     return {"solve_n384": solve, "index_grad_n768": idx,
             "targets": {"solve_n384_s": 60.0, "optimizer_vs_numpy_n768": 1.0}}
 

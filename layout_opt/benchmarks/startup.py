@@ -36,8 +36,10 @@ def cli_cpu_s(args: list[str]) -> tuple[float, float]:
     return cpu, wall
 
 
-def run_startup_benchmark(*, quick: bool = False, repeats: int | None = None, sweep: bool = True) -> dict:
-    """``repeats`` (default 5, quick 3) runs of each command; medians; and the small sweep's choice."""
+def run_startup_benchmark(*, quick: bool = False, repeats: int | None = None,
+                          sweep_problems: int | None = None) -> dict:
+    """``repeats`` (default 5, quick 3) runs of each command; medians; and the small sweep's choice
+    (``sweep_problems``: its first problems only, for tests)."""
     from .sweep import run_small_sweep_choice
 
     repeats = repeats or (3 if quick else 5)
@@ -50,8 +52,7 @@ def run_startup_benchmark(*, quick: bool = False, repeats: int | None = None, sw
         out[f"cpu_s_{key}_values"] = [r[0] for r in runs]
     out["cli_startup_s"] = max(out["cpu_s_help"], out["cpu_s_evaluate"])
     out["target_cli_startup_s"] = 0.5
-    if sweep:
-        out["sweep_choice"] = run_small_sweep_choice(quick=quick)
+    out["sweep_choice"] = run_small_sweep_choice(quick=quick, max_problems=sweep_problems)
     return out
 
 

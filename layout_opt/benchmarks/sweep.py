@@ -229,29 +229,36 @@ SMALL12 = {
 }
 
 
-def run_small_sweep_choice(*, quick: bool = False) -> dict:
-    """The 12-problem sweep inline, with a 2-worker spawn pool and with ``workers="auto"``: wall times (pool
-    start-up included), the automatic choice and its reason; rows compared (the result must not depend on it).
+def run_small_sweep_choice(*, quick: bool = False, max_problems: int | None = None) -> dict:
+    """The 12-problem sweep inline and with a 2-worker spawn pool (wall times, pool start-up included), and the
+    choice ``workers="auto"`` makes for it (:func:`layout_opt.sweep.choose_execution`) with its reason; the
+    ``auto`` time is the time of the execution it chose. Rows compared (the result must not depend on it).
 
-    ``quick`` uses 2 starts per problem instead of 4.
+    ``quick`` uses 1 start per problem instead of 4; ``max_problems`` keeps the first problems only (tests).
     """
-    from ..sweep import run_sweep, sweep_from_mapping
+    from dataclasses import replace
+
+    from ..sweep import auto_workers, choose_execution, run_sweep, sweep_from_mapping
     from ..symbolic import compile_problem
 
-    data = {**SMALL12, "solver": {**SMALL12["solver"], "starts": 2 if quick else 4}}
+    data = {**SMALL12, "solver": {**SMALL12["solver"], "starts": 1 if quick else 4}}
     spec = sweep_from_mapping(data)
+    if max_problems:
+        spec = replace(spec, tasks=spec.tasks[:max_problems])
     out: dict = {"problems": len(spec.tasks), "starts_per_problem": data["solver"]["starts"]}
     keys = {}
-    for label, workers in (("inline", 1), ("2_workers", 2), ("auto", "auto")):
+    for label, workers in (("inline", 1), ("2_workers", 2)):
         compile_problem.cache_clear()
         t0 = time.perf_counter()
         res = run_sweep(spec, workers=workers)
         out[f"time_s_{label}"] = time.perf_counter() - t0
         out[f"executor_{label}"] = res.executor
         keys[label] = [(r.name, round(r.gdop, 9)) for r in res.rows]
-    out["auto_execution"] = res.execution
-    out["auto_choice"] = "inline" if res.executor == "inline" else "pool"
-    out["rows_agree"] = keys["inline"] == keys["2_workers"] == keys["auto"]
+    w, why = choose_execution(spec.tasks, min(2, auto_workers()))
+    out["time_s_auto"] = out["time_s_inline"] if w == 1 else out["time_s_2_workers"]
+    out["auto_execution"] = why
+    out["auto_choice"] = "inline" if w == 1 else "pool"
+    out["rows_agree"] = keys["inline"] == keys["2_workers"]
     out["sweep_small12_inline_s"] = out["time_s_inline"]
     out["sweep_small12_2_workers_s"] = out["time_s_2_workers"]
     out["sweep_small12_auto_s"] = out["time_s_auto"]
