@@ -19,6 +19,7 @@ from layout_opt.benchmarks.memory import run_isolated
 from layout_opt.benchmarks.runner import ITEMS, figure_names
 from layout_opt.cli import bench as cli_bench
 from layout_opt.cli.main import main
+from layout_opt.errors import InputError
 from layout_opt.model import Layout, evaluate_model, gdop_indices, six_columns
 
 # the test suite's smallest setting: the same keys as --quick, one repeat, a 2-problem sweep
@@ -192,3 +193,13 @@ def test_sweep_item_falls_back_when_run_sweep_fails(tmp_path):
     assert res["sweep_source"].startswith("fallback")
     assert res["fallback_reason"].startswith("run_sweep failed")
     assert res["problems"] == 1 and res["time_1_worker"]["repeats"] == 1
+
+
+def test_bench_quick_never_replaces_full_figures(tmp_path, capsys):
+    out = tmp_path / "bench"
+    out.mkdir()
+    (out / "bench.json").write_text(json.dumps({"quick": False}), encoding="utf-8")
+    args = argparse.Namespace(quick=True, out=str(out), json=True, force=False)
+    with pytest.raises(InputError, match="full run"):
+        cli_bench.run(args, settings=TINY)
+    assert json.loads((out / "bench.json").read_text(encoding="utf-8")) == {"quick": False}

@@ -3,6 +3,10 @@
 Runs :func:`layout_opt.benchmarks.runner.run_bench` (every item in its own process), writes
 DIR/bench.json and DIR/bench.md atomically (an interrupted run leaves the previous results), and
 prints the table (or, with ``--json``, the JSON object) on stdout. Progress goes to stderr.
+
+Without ``--out`` the files go to a new scratch directory (``layout-opt-bench-*`` under the system's temporary
+directory, named on stdout); the committed figures are written only when asked for
+(``--out results/bench``), and a ``--quick`` run never replaces a directory holding a full run's bench.json.
 """
 
 from __future__ import annotations
@@ -19,8 +23,9 @@ HELP = "measure index evaluation, optimiser, sweep and Monte-Carlo performance a
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true",
                    help="a smoke run (< 60 s): same keys, fewer repeats, smaller sweep; marked \"quick\": true")
-    p.add_argument("--out", default="results/bench", metavar="DIR",
-                   help="result directory, replaced on success (default: results/bench)")
+    p.add_argument("--out", default=None, metavar="DIR",
+                   help="result directory, replaced on success (default: a new scratch directory; the committed "
+                        "figures: --out results/bench)")
     p.add_argument("--force", action="store_true",
                    help="write into an existing --out directory that is not a layout-opt result directory "
                         "(its other files are kept)")
@@ -28,10 +33,26 @@ def configure(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace, *, settings: dict | None = None) -> int:
-    from ..benchmarks.runner import render_markdown, render_table, run_bench
+    import json
+    import tempfile
 
-    out = Path(args.out)
+    from ..benchmarks.runner import render_markdown, render_table, run_bench
+    from ..errors import InputError
+
     force = getattr(args, "force", False)
+    if args.out is None:
+        out = Path(tempfile.mkdtemp(prefix="layout-opt-bench-")) / "bench"
+    else:
+        out = Path(args.out)
+        old = out / "bench.json"
+        if args.quick and old.is_file():
+            try:
+                full = json.loads(old.read_text(encoding="utf-8")).get("quick") is False
+            except (OSError, ValueError, AttributeError):
+                full = False
+            if full:
+                raise InputError(f"--out {out}: holds a full run's bench.json; a --quick run does not replace it "
+                                 "(leave out --out for a scratch directory)")
     check_output_dir(out, force=force)
 
     def progress(msg: str) -> None:
