@@ -38,11 +38,11 @@ def cli_cpu_s(args: list[str]) -> tuple[float, float]:
 
 def run_startup_benchmark(*, quick: bool = False, repeats: int | None = None,
                           sweep_problems: int | None = None) -> dict:
-    """``repeats`` (default 5, quick 3) runs of each command; medians; and the small sweep's choice
+    """``repeats`` (default 5, quick 2) runs of each command; medians; and the small sweep's choice
     (``sweep_problems``: its first problems only, for tests)."""
     from .sweep import run_small_sweep_choice
 
-    repeats = repeats or (3 if quick else 5)
+    repeats = repeats or (2 if quick else 5)
     commands = {"help": ["--help"], "evaluate": ["evaluate", str(LAYOUT_FILE)]}
     out: dict = {"repeats": repeats, "commands": {k: " ".join(["layout-opt", *v]) for k, v in commands.items()}}
     for key, args in commands.items():

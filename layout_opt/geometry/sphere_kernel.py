@@ -70,8 +70,9 @@ def sphere_forward(param: SphereParameterisation, theta: np.ndarray) -> tuple[np
         v, nt = _unit(y1 - d * u)
         tape.update(u=u, n0=n0, y1=y1, d=d, v=v, nt=nt)
         ax = [u, v] if units == "dual" else [u, v, _cross(u, v)]
-    m = len(ax)
-    x = np.repeat(rhat, m, axis=0)
+    if len(ax) == 1:
+        return rhat, ax[0], tape
+    x = np.repeat(rhat, len(ax), axis=0)
     uu = np.stack(ax, axis=1).reshape(-1, 3)
     return x, uu, tape
 
@@ -80,9 +81,9 @@ def sphere_pullback(param: SphereParameterisation, tape: dict, xbar: np.ndarray,
     """dF/dtheta (n_params,) from dF/dX and dF/dU (both (N, 3)) at the point of ``tape``."""
     npts, m = param.n_points, param.unit_size
     rhat = tape["rhat"]
-    rbar = xbar.reshape(npts, m, 3).sum(axis=1)
+    rbar = xbar if m == 1 else xbar.reshape(npts, m, 3).sum(axis=1)
     ab = ubar.reshape(npts, m, 3)
-    out = np.zeros((npts, param.per_point))
+    out = np.empty((npts, param.per_point))
     units, axes = param.units, param.axes
     if units == "triaxial" and axes == "aligned":
         pass

@@ -406,10 +406,11 @@ def index_traces_grad(m: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, f
     aa = np.linalg.inv(s[3:, 3:])
     si = np.linalg.inv(s)
     tr = np.array([np.trace(ff), np.trace(aa), np.trace(si)])
-    g = np.zeros((6, 6))
-    g[:3, :3] -= weights[0] * (ff @ ff)
-    g[3:, 3:] -= weights[1] * (aa @ aa)
-    g -= weights[2] * (si @ si)
+    g = -weights[2] * (si @ si) if weights[2] else np.zeros((6, 6))
+    if weights[0]:
+        g[:3, :3] -= weights[0] * (ff @ ff)
+    if weights[1]:
+        g[3:, 3:] -= weights[1] * (aa @ aa)
     if k > 6:
         z = np.vstack([np.eye(6), -kq.T])
         w = z @ g @ z.T
