@@ -24,8 +24,8 @@ from ..export import EXPORT_FILES
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path
 from ..optimize import FEAS_TOL, optimize, stationarity
 from ..optimize.serialize import result_dict, stationarity_dict
-from .export import write_layout_and_exports
 from ..optimize.worst_case import needs_exchange
+from .export import write_layout_and_exports
 from .progress import Progress
 
 HELP = "optimise a layout for a problem YAML (multi-start, exact derivatives) and certify it"
