@@ -34,6 +34,7 @@ COMMANDS: dict[str, str] = {
     "verify": "layout_opt.cli.verify",
     "bench": "layout_opt.cli.bench",
     "crb": "layout_opt.cli.crb",
+    "atlas": "layout_opt.cli.atlas",
 }
 
 
