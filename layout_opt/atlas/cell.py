@@ -13,6 +13,8 @@ same cell gives the same numbers inline, in a process pool or on a Dask worker. 
   - ``piece floors``: the branch and bound over the problem's pieces (model-9 type patterns, cube face
     patterns), each bounded by the closed form and by the dual cuts;
   - ``exhaustive``: every piece evaluated exactly (dual units under model 9, :mod:`.exact`);
+  - ``2-design argument``: the quantitative form of the argument for three triads on the sphere
+    (:func:`three_triads_bound`);
 
 * ``certified`` - ub - lb <= ``CERTIFY_TOL`` (1e-6) and the best layout not degenerate;
 * ``strict`` - why the closed form cannot be attained where that is known (a spherical 2-design argument),
@@ -34,9 +36,9 @@ import numpy as np
 
 __all__ = ["ATLAS_FORMAT", "CERTIFY_TOL", "SearchSettings", "AtlasCell", "CellResult", "run_cell", "cell_key"]
 
-ATLAS_FORMAT = 1  # part of every cache key: bump when a cell's computation changes its numbers
+ATLAS_FORMAT = 2  # part of every cache key: bump when a cell's computation changes its numbers
 CERTIFY_TOL = 1e-6
-PROOFS = ("closed form", "relaxation dual", "piece floors", "exhaustive")
+PROOFS = ("closed form", "relaxation dual", "piece floors", "exhaustive", "2-design argument")
 
 
 @dataclass(frozen=True)
@@ -168,6 +170,27 @@ def _strict_reason(problem) -> str | None:
     return None
 
 
+def three_triads_bound(problem) -> float | None:
+    """sqrt(8/3) for three triads on the sphere |r| = a (N = 9), a proven lower bound of GDOP; else None.
+
+    m triads at unit points p_k (r = a p_k) give A = m I, D = m I - S, B = -[s]x with S = sum p p^T and
+    s = sum p (a triad's information does not depend on its orientation). The diagonal blocks of M^-1 are
+    (A - B D^-1 B^T)^-1 >= A^-1 (trace 3/m) and X^-1 with X = D - B^T A^-1 B = m I - S - (|s|^2 I - s s^T) / m
+    = c I - C, where C = S - s s^T / m = sum (p - s/m)(p - s/m)^T >= 0 and c = tr C = m - |s|^2 / m <= m.
+    For m = 3 the centred points span at most a plane: C has eigenvalues (g1, g2, 0) with g1 + g2 = c, so
+    X has (g2, g1, c) and tr X^-1 = 1/g1 + 1/g2 + 1/c >= 4/c + 1/c >= 5/3. Hence GDOP^2 >= 1 + 5/3 = 8/3,
+    attained by three points on a great circle 120 degrees apart (s = 0, g1 = g2 = 3/2). Every model's
+    effective GDOP is at least the 6-column one, so the bound holds under each.
+    """
+    if problem.mount != "sphere" or problem.symmetry is not None or problem.units != "triaxial" or problem.n != 9:
+        return None
+    from .structure import objective_name
+
+    if objective_name(problem) != "gdop":
+        return None
+    return math.nextafter(math.sqrt(8.0 / 3.0) * (1 - 1e-15), -math.inf)
+
+
 def _layout_facts(problem, layout) -> tuple[dict, float, float]:
     from ..model import evaluate_model
 
@@ -276,6 +299,12 @@ def run_cell(cell: AtlasCell) -> CellResult:
                "statuses": best.statuses, "degenerate": best.degenerate}
         layout, degenerate = best.layout, best.degenerate
         ub = layout_value(p, layout) if layout is not None else math.inf
+    special = three_triads_bound(p)
+    if special is not None and special > lb:
+        lb, proof = special, "2-design argument"
+        detail = ("three triads on the sphere: GDOP^2 >= 3/m + tr((c I - C)^-1) >= 1 + 5/3 with C the centred second "
+                  "moment of the three points (rank <= 2: they are coplanar) and c = tr C <= 3, so GDOP >= sqrt(8/3) "
+                  "(layout_opt.atlas.cell.three_triads_bound)")
     if layout is not None:
         ind, norm, radius = _layout_facts(p, layout)
     else:
@@ -285,13 +314,14 @@ def run_cell(cell: AtlasCell) -> CellResult:
                               "a bound is wrong")
     lb = min(lb, ub)
     certified = bool(ub - lb <= CERTIFY_TOL and not degenerate)
+    strict = _strict_reason(p) if not certified else None
     if proof == "closed form" and nodes["what"] == "":
         nodes = {"what": "one smooth piece", "leaves": 1, "relaxations": 0, "explored": 0,
                  "pruned": 1 if certified else 0, "open": 0 if certified else 1}
     res = CellResult(
         key=cell.key, index=cell.index, family=cell.family, n=p.n, mount=p.mount, units=p.units, axes=p.axes,
         model=p.model, objective=p.objective_name, ub=float(ub), lb=float(lb), closed_form=float(cf),
-        certified=certified, proof=proof, proof_detail=detail, strict=_strict_reason(p) if not certified else None,
+        certified=certified, proof=proof, proof_detail=detail, strict=strict,
         nodes=nodes, incumbent=inc, indices=ind, gdop_normalised=norm, bounding_radius=radius, seeds=seeds,
         settings=s.to_dict(), time_s=time.perf_counter() - t0,
         layout=layout.to_mapping() if layout is not None else None,

@@ -10,7 +10,9 @@ The write-up template is Markdown with placeholders that are replaced by numbers
 * ``{{cell FAMILY N FIELD [FORMAT]}}`` - one number of one cell; FIELD is a column of :data:`COLUMNS`
   (e.g. ``ub``, ``lb``, ``gap``, ``gap_percent``, ``ub_over_closed_form_percent``), FORMAT a Python format
   spec (default ``.6f`` for numbers);
-* ``{{family FAMILY certified|cells|certified_n|open_n|max_gap|max_gap_percent}}``.
+* ``{{family FAMILY certified|cells|certified_n|open_n|max_gap|max_gap_percent}}``;
+* ``{{pct FAMILY_A N_A FIELD_A FAMILY_B N_B FIELD_B}}`` - 100 (a / b - 1), two decimals;
+* ``{{grid FIELD N1,N2,... [FORMAT]}}`` - a Markdown table of FIELD, one row per family, one column per N.
 
 An unknown placeholder is an error (ValueError naming it), so a template cannot silently lose a number.
 """
@@ -241,6 +243,8 @@ def _comparison_md(rows) -> str:
     return "\n".join(lines)
 
 
+_PCT = re.compile(r"\{\{\s*pct\s+(\S+)\s+(\d+)\s+(\w+)\s+(\S+)\s+(\d+)\s+(\w+)\s*\}\}")
+_GRID = re.compile(r"\{\{\s*grid\s+(\w+)\s+([\d,]+)(?:\s+(\S+))?\s*\}\}")
 _CELL = re.compile(r"\{\{\s*cell\s+(\S+)\s+(\d+)\s+(\w+)(?:\s+(\S+))?\s*\}\}")
 _FAM = re.compile(r"\{\{\s*family\s+(\S+)\s+(\w+)\s*\}\}")
 _NAMED = re.compile(r"\{\{\s*(\w+)\s*\}\}")
@@ -267,6 +271,35 @@ def render_readme(template: str, result, *, comparison: list[dict] | None = None
         if isinstance(v, float):
             return _num(v, spec or ".6f")
         return format(v, spec) if spec else str(v)
+
+    def value(fam, n, field, where):
+        if field not in COLUMNS:
+            raise ValueError(f"unknown cell field {field!r} in {where}")
+        r = by.get((fam, n))
+        if r is None and not any(c.family == fam and c.n == n for c in result.spec.cells):
+            raise ValueError(f"no cell {fam} N = {n} in the atlas ({where})")
+        return None if r is None else r[field]
+
+    def pct(m):
+        a = value(m.group(1), int(m.group(2)), m.group(3), m.group(0))
+        b = value(m.group(4), int(m.group(5)), m.group(6), m.group(0))
+        if a is None or b is None:
+            return "(pending)"
+        return f"{100.0 * (a / b - 1.0):+.2f} %"
+
+    def grid(m):
+        field, ns, spec = m.group(1), [int(x) for x in m.group(2).split(",") if x], m.group(3) or ".4f"
+        if field not in COLUMNS:
+            raise ValueError(f"unknown cell field {field!r} in {m.group(0)}")
+        lines = ["| family | " + " | ".join(f"N = {n}" for n in ns) + " |", "|---|" + "---|" * len(ns)]
+        for fam in _families(result):
+            vals = []
+            for n in ns:
+                r = by.get((fam, n))
+                v = None if r is None else r[field]
+                vals.append("" if v is None else (_num(v, spec) if isinstance(v, float) else str(v)))
+            lines.append(f"| {fam} | " + " | ".join(vals) + " |")
+        return "\n".join(lines)
 
     def family(m):
         fam, field = m.group(1), m.group(2)
@@ -304,6 +337,8 @@ def render_readme(template: str, result, *, comparison: list[dict] | None = None
             raise ValueError(f"unknown placeholder {m.group(0)}")
         return named[key]
 
-    text = _CELL.sub(cell, template)
+    text = _PCT.sub(pct, template)
+    text = _GRID.sub(grid, text)
+    text = _CELL.sub(cell, text)
     text = _FAM.sub(family, text)
     return _NAMED.sub(name, text)

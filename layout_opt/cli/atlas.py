@@ -37,6 +37,8 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, default=1, metavar="W", help="local worker processes (default 1)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run the cells on the Dask cluster at ADDRESS (e.g. tcp://10.0.0.5:8786)")
+    p.add_argument("--connect-timeout", type=float, default=20.0, metavar="S",
+                   help="seconds to wait for the scheduler (default 20)")
     p.add_argument("--max-cells", type=int, metavar="K", help="compute at most K new cells in this run")
     p.add_argument("--families", metavar="A,B", help="compute only these families (others: from the cache)")
     p.add_argument("--report-only", action="store_true", help="compute nothing; write the report from the cache")
@@ -67,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
     store = DirectoryStore(out / "cache")
     executor, client = None, None
     if args.scheduler:
-        executor, client = _dask_executor(args.scheduler)
+        executor, client = _dask_executor(args.scheduler, args.connect_timeout)
     show = not args.quiet
 
     def progress(done, total, res):
@@ -94,13 +96,13 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _dask_executor(address: str):
+def _dask_executor(address: str, timeout: float):
     try:
         from distributed import Client
     except ImportError:
         raise InputError("--scheduler needs dask.distributed: pip install 'layout-opt[cluster]'") from None
     try:
-        client = Client(address, timeout="20s")
+        client = Client(address, timeout=f"{max(timeout, 0.1)}s")
     except (OSError, TimeoutError) as exc:
         raise InputError(f"--scheduler {address}: cannot connect ({exc})") from None
     return client.get_executor(pure=False), client

@@ -24,7 +24,7 @@
         note: "..."                         # optional free text (the write-up may quote it)
     readme: README.template.md              # optional: rendered into README.md of the output (relative path)
     compare:                                # optional: a reference table the write-up compares with
-      table: ../../results/sweep/design-card/table.csv    # CSV with family, n and the column
+      table: ../../results/sweep/design-card/sweep.json   # CSV, or JSON with rows: family, n and the column
       families: {sphere-free: sphere-free-m6}             # reference family -> atlas family
       column: gdop
 
@@ -191,15 +191,21 @@ def atlas_from_mapping(data: dict[str, Any], *, file: str | None = None, base_di
 
 
 def _reference(cmp: _Compare, labels: list[str], *, file: str | None, base_dir: Path | None):
-    """(rows of the reference CSV table, family mapping, column): what the write-up compares with."""
+    """(rows of the reference table, family mapping, column): what the write-up compares with. A CSV table, or
+    a JSON file with a ``rows`` list (e.g. a sweep's sweep.json, whose numbers are not rounded)."""
     import csv
+    import json
 
     path = (base_dir or Path(".")) / cmp.table
     try:
-        rows = list(csv.DictReader(path.read_text(encoding="utf-8").splitlines()))
+        text = path.read_text(encoding="utf-8")
+        rows = json.loads(text)["rows"] if path.suffix == ".json" else list(csv.DictReader(text.splitlines()))
     except OSError as exc:
         raise InputError(f"cannot read the reference table {cmp.table!r} ({exc.strerror})", file=file,
                          key="compare.table") from None
+    except (ValueError, KeyError, TypeError):
+        raise InputError(f"the reference table {cmp.table!r} is not a CSV table or a JSON file with rows",
+                         file=file, key="compare.table") from None
     if rows and not {"family", "n", cmp.column} <= set(rows[0]):
         raise InputError(f"the reference table needs the columns family, n and {cmp.column}", file=file,
                          key="compare.table")

@@ -37,23 +37,25 @@ def family_figure(family: str, rows: list[dict]) -> Figure:
     ax.plot(n, ub, "-", color="C0", linewidth=1, alpha=0.7)
     ax.scatter(n[cert], ub[cert], color="C0", s=36, zorder=3, label="UB, certified (UB - LB <= 1e-6)")
     ax.scatter(n[~cert], ub[~cert], facecolors="white", edgecolors="C0", s=36, zorder=3, label="UB, open")
-    ax.set_ylabel(f"{r0.get('objective', 'GDOP') if 'objective' in r0 else 'GDOP'} (lengths / a)")
+    ax.set_ylabel("GDOP (effective, lengths / a)")
     ax.set_title(f"{family}: {r0['mount']}, {r0['units']} units, {r0['axes']} axes, model {r0['model']}", fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="best")
     pu = 100 * (ub - cf) / cf
     pl = 100 * (lb - cf) / cf
     ax2.axhline(0.0, color="k", linestyle="--", linewidth=1)
-    ax2.vlines(n, pl, pu, color="C1", linewidth=6, alpha=0.35, label="proven band")
-    ax2.plot(n, pu, "o", color="C0", markersize=5, label="UB above the closed form")
-    ax2.plot(n, pl, "_", color="C1", markersize=12, markeredgewidth=2, label="LB above the closed form")
+    ax2.vlines(n, pl, pu, color="C1", linewidth=6, alpha=0.35, zorder=1, label="proven band")
+    ax2.plot(n, pl, "_", color="C1", markersize=12, markeredgewidth=2, zorder=2, label="LB above the closed form")
+    ax2.scatter(n[cert], pu[cert], color="C0", s=30, zorder=3, label="UB above the closed form (certified)")
+    ax2.scatter(n[~cert], pu[~cert], facecolors="white", edgecolors="C0", s=30, zorder=3,
+                label="UB above the closed form (open)")
     ax2.set_ylabel("above the closed-form bound [%]")
     ax2.set_xlabel("N (single-axis accelerometers)")
     ax2.set_xticks(n)
     top = float(np.nanmax(np.concatenate([pu, pl, [0.0]])))
     ax2.set_ylim(-0.05 * max(top, 0.1), 1.12 * max(top, 0.1))
     ax2.grid(True, alpha=0.3)
-    ax2.legend(fontsize=7, loc="upper right")
+    ax2.legend(fontsize=7, loc="best")
     return fig
 
 

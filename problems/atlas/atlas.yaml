@@ -43,11 +43,11 @@ families:
   - label: cube-free-m6
     set: {mount: cube, units: single, axes: free, model: "6"}
     n: {from: 6, to: 24}
-    search: {max_pieces: 3, explore: 12, explore_starts: 2, relax: 1}
+    search: {max_pieces: 3, explore: 24, explore_starts: 2, relax: 1}
   - label: model9-valid
     set: {units: single, axes: tangent, model: "9"}
     n: {from: 6, to: 24}
-    search: {max_pieces: 6, explore: 60, explore_starts: 2, relax: 150}
+    search: {max_pieces: 6, explore: 150, explore_starts: 2, relax: 300}
   - label: cylinder-aspect1-m6
     set: {mount: cylinder, height: 0.07, units: single, axes: free, model: "6"}
     n: {from: 6, to: 24}
@@ -63,6 +63,6 @@ families:
     note: "N = 6 (two triads) is left out: two points cannot resolve the angular acceleration about the line through them"
 readme: README.template.md
 compare:
-  table: ../../results/sweep/design-card/table.csv
+  table: ../../results/sweep/design-card/sweep.json
   families: {sphere-free: sphere-free-m6, sphere-tangent: sphere-tangent-m6, sphere-dual: dual-tangent-m6, triaxial: triad-aligned-m6, cube: cube-free-m6, model9-valid: model9-valid}
   column: gdop

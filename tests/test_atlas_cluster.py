@@ -1,0 +1,128 @@
+"""The atlas on a real Dask cluster: a scheduler and two workers as processes on 127.0.0.1 (``dask scheduler``,
+``dask worker``), a small atlas run against them and compared with the local run, and the cluster stopped."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed "
+                                                        "(pip install 'layout-opt[cluster]')")
+
+from layout_opt.atlas import run  # noqa: E402
+from layout_opt.atlas.cache import DirectoryStore  # noqa: E402
+from layout_opt.atlas.report import table_csv  # noqa: E402
+from layout_opt.cli.main import main  # noqa: E402
+from layout_opt.config.atlas import atlas_from_mapping  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+SMALL = {
+    "name": "small",
+    "base": {"size": 0.035, "objective": "gdop"},
+    "search": {"starts": 2, "seed": 3, "extra_starts": 1},
+    "families": [
+        {"label": "dual-m9", "set": {"units": "dual", "axes": "tangent", "model": "9"}, "n": [10, 12]},
+        {"label": "free", "set": {"units": "single", "axes": "free", "model": "6"}, "n": [6]},
+        {"label": "board-triad", "set": {"mount": "plane", "size": 0.04, "half_width": 0.025, "units": "triaxial",
+                                         "axes": "aligned", "model": "6"}, "n": [9]},
+    ],
+}
+
+
+def _wait_for(predicate, timeout: float, what: str, procs) -> None:
+    t0 = time.monotonic()
+    while not predicate():
+        for p in procs:
+            if p.poll() is not None:
+                raise RuntimeError(f"{what}: a cluster process exited with code {p.returncode}")
+        if time.monotonic() - t0 > timeout:
+            raise TimeoutError(f"{what}: not ready after {timeout} s")
+        time.sleep(0.1)
+
+
+@pytest.fixture
+def cluster(tmp_path):
+    """A scheduler and two single-threaded workers, all on 127.0.0.1 only; always stopped afterwards (the workers
+    run without a nanny, so each is one process and stopping it leaves nothing behind)."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
+           "MPLBACKEND": "Agg", "OMP_NUM_THREADS": "1"}
+    sched_file = tmp_path / "scheduler.json"
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    procs: list[subprocess.Popen] = []
+    try:
+        procs.append(subprocess.Popen(
+            [sys.executable, "-m", "dask", "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+             "--scheduler-file", str(sched_file)], env=env, stdout=subprocess.DEVNULL,
+            stderr=open(logs / "scheduler.log", "w")))  # noqa: SIM115 - closed with the process
+        _wait_for(lambda: sched_file.is_file() and sched_file.stat().st_size > 0, 60, "scheduler", procs)
+        address = json.loads(sched_file.read_text())["address"]
+        assert address.startswith("tcp://127.0.0.1:")
+        for i in range(2):
+            procs.append(subprocess.Popen(
+                [sys.executable, "-m", "dask", "worker", address, "--nworkers", "1", "--nthreads", "1", "--host",
+                 "127.0.0.1", "--no-dashboard", "--no-nanny", "--local-directory", str(tmp_path / f"worker{i}")],
+                env=env, stdout=subprocess.DEVNULL, stderr=open(logs / f"worker{i}.log", "w")))  # noqa: SIM115
+        with distributed.Client(address, timeout="30s") as client:
+            client.wait_for_workers(2, timeout=90)
+            assert all(w.startswith("tcp://127.0.0.1:") for w in client.scheduler_info()["workers"])
+        yield address
+    finally:
+        for p in reversed(procs):
+            if p.poll() is None:
+                p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+
+
+def _strip(csv_text: str) -> list[list[str]]:
+    rows = [line.split(",") for line in csv_text.splitlines()]
+    keep = [i for i, c in enumerate(rows[0]) if c != "time_s"]
+    return [[r[i] for i in keep] for r in rows]
+
+
+def test_atlas_on_a_dask_cluster_equals_the_local_run(cluster, tmp_path, capsys):
+    spec = atlas_from_mapping(SMALL)
+    local = run(spec)
+    with distributed.Client(cluster, timeout="30s") as client:
+        remote = run(spec, executor=client.get_executor(pure=False),
+                     store=DirectoryStore(tmp_path / "remote-cache"))
+        assert remote.executor == "ClientExecutor" and remote.computed == len(spec.cells)
+        ran_on = client.run(lambda: os.getpid())
+    assert len(set(ran_on.values())) == 2 and os.getpid() not in ran_on.values()
+    for a, b in zip(local.results, remote.results, strict=True):
+        da, db = a.to_dict(), b.to_dict()
+        da.pop("time_s"), db.pop("time_s")
+        assert da == db, a.family
+    assert _strip(table_csv(local.results)) == _strip(table_csv(remote.results))
+    # the command line: --scheduler, every cell on the cluster, the same table
+    import yaml
+
+    path = tmp_path / "small.yaml"
+    path.write_text(yaml.safe_dump(SMALL))
+    out = tmp_path / "out"
+    assert main(["atlas", str(path), "--out", str(out), "--scheduler", cluster, "--quiet"]) == 0
+    said = capsys.readouterr().out
+    assert "4 computed" in said and "ClientExecutor" in said
+    assert _strip((out / "table.csv").read_text()) == _strip(table_csv(local.results))
+
+
+def test_an_unreachable_scheduler_is_one_line(tmp_path, capsys):
+    import yaml
+
+    path = tmp_path / "small.yaml"
+    path.write_text(yaml.safe_dump(SMALL))
+    assert main(["atlas", str(path), "--out", str(tmp_path / "o"), "--scheduler", "tcp://127.0.0.1:1",
+                 "--connect-timeout", "2"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("layout-opt: error: --scheduler tcp://127.0.0.1:1: cannot connect") and err.count("\n") == 1

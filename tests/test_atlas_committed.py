@@ -1,0 +1,81 @@
+"""The committed atlas (results/atlas/): complete, consistent, every layout real, at least as good as the
+design-card sweep, and every table and write-up number regenerated from the committed cell cache."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from layout_opt.atlas import run
+from layout_opt.atlas.cache import DirectoryStore
+from layout_opt.atlas.report import comparison_rows, render_readme, table_csv, table_md
+from layout_opt.config.atlas import load_atlas
+from layout_opt.config.layout_file import load_layout
+from layout_opt.model import evaluate_model
+
+ROOT = Path(__file__).resolve().parents[1]
+SPEC_FILE = ROOT / "problems" / "atlas" / "atlas.yaml"
+OUT = ROOT / "results" / "atlas"
+SWEEP = ROOT / "results" / "sweep" / "design-card" / "sweep.json"
+
+
+@pytest.fixture(scope="module")
+def atlas():
+    spec = load_atlas(SPEC_FILE)
+    return run(spec, store=DirectoryStore(OUT / "cache"), compute=False)
+
+
+def _rows(path: Path) -> list[dict]:
+    return list(csv.DictReader(io.StringIO(path.read_text())))
+
+
+def test_every_cell_is_committed_with_a_proven_bound_and_a_layout(atlas):
+    assert atlas.pending == 0, [(c.family, c.n) for c, r in zip(atlas.spec.cells, atlas.results, strict=True)
+                                if r is None]
+    for r in atlas.rows():
+        assert math.isfinite(r.lb) and r.lb <= r.ub and r.layout is not None, (r.family, r.n)
+        assert r.lb >= r.closed_form - 1e-9 * r.closed_form  # never below the closed form it starts from
+        assert r.certified == (r.ub - r.lb <= 1e-6 and not r.incumbent.get("degenerate")), (r.family, r.n)
+        assert r.proof in ("closed form", "relaxation dual", "piece floors", "exhaustive")
+
+
+def test_every_committed_layout_loads_lies_on_its_mount_and_has_its_value(atlas):
+    for cell, r in zip(atlas.spec.cells, atlas.results, strict=True):
+        lay = load_layout(OUT / "layouts" / f"{r.family}-n{r.n}.yaml")
+        p = cell.problem
+        rep = evaluate_model(lay, p.model)
+        assert rep.indices.gdop == pytest.approx(r.ub, rel=1e-9, abs=1e-12), (r.family, r.n)
+        assert lay.n == p.n and abs(lay.size - p.size) < 1e-15
+        assert np.max(p.mounting.residual(lay.positions)) <= 1e-9 * p.size, (r.family, r.n)
+        if p.model in ("9", "11"):
+            assert rep.valid, (r.family, r.n, rep.reason)
+
+
+def test_the_atlas_is_at_least_as_good_as_the_design_card_sweep(atlas):
+    ref, mapping, column = atlas.spec.comparison
+    rows = comparison_rows(atlas, list(ref), mapping, column=column)
+    assert len(rows) == len(json.loads(SWEEP.read_text())["rows"]) == 49
+    worse = [(r["family"], r["n"], r["difference"]) for r in rows if not r["difference"] <= 1e-9]
+    assert not worse
+    m9 = {r.n: r for r in atlas.rows() if r.family == "model9-valid"}
+    assert m9[10].ub <= 1.348195  # the sweep write-up's exploratory value
+
+
+def test_tables_and_write_up_regenerate_from_the_committed_cache(atlas):
+    committed = _rows(OUT / "table.csv")
+    fresh = list(csv.DictReader(io.StringIO(table_csv(atlas.results))))
+    assert [{k: v for k, v in r.items() if k != "time_s"} for r in committed] == \
+        [{k: v for k, v in r.items() if k != "time_s"} for r in fresh]
+    assert (OUT / "table.md").read_text() == table_md(atlas)
+    ref, mapping, column = atlas.spec.comparison
+    readme = render_readme(atlas.spec.readme_template, atlas,
+                           comparison=comparison_rows(atlas, list(ref), mapping, column=column))
+    assert (OUT / "README.md").read_text() == readme
+    for fam in {c.family for c in atlas.spec.cells}:
+        assert (OUT / "figures" / f"{fam}.png").stat().st_size > 10_000
