@@ -85,9 +85,9 @@ def test_circle_and_trig_supports_bound_the_sampled_maximum_tightly():
     rng = np.random.default_rng(1)
     for _ in range(3):
         v0, vc, vs = (rng.normal(size=(6, 3)) for _ in range(3))
-        ph = np.linspace(0, 2 * np.pi, 20001)
-        brute = max(np.linalg.eigvalsh((v0 + vc * np.cos(p) + vs * np.sin(p)).T @ (v0 + vc * np.cos(p)
-                                                                                 + vs * np.sin(p)))[-1] for p in ph)
+        ph = np.linspace(0, 2 * np.pi, 20001)[:, None, None]
+        v = v0 + vc * np.cos(ph) + vs * np.sin(ph)
+        brute = float(np.max(np.linalg.eigvalsh(np.einsum("mki,mkj->mij", v, v))[:, -1]))
         k0 = v0.T @ v0 + 0.5 * (vc.T @ vc + vs.T @ vs)
         coef = (k0, v0.T @ vc + vc.T @ v0, v0.T @ vs + vs.T @ v0, 0.5 * (vc.T @ vc - vs.T @ vs),
                 0.5 * (vc.T @ vs + vs.T @ vc))
@@ -237,6 +237,10 @@ def test_report_renders_numbers_and_refuses_unknown_placeholders():
     res = run(spec)
     text = render_readme("{{certified}} of {{cells}}; {{cell dual-m9 10 ub .4f}}; {{family free certified}}", res)
     assert text == "3 of 3; 1.5811; 1 of 1"
+    assert render_readme("{{pct dual-m9 10 ub dual-m9 12 ub}}", res) == f"{100 * (1.5811388 / 1.2247449 - 1):+.2f} %"
+    grid = render_readme("{{grid ub 10,12 .3f}}", res).splitlines()
+    assert grid[0] == "| family | N = 10 | N = 12 |" and grid[2] == "| dual-m9 | 1.581 | 1.225 |"
+    assert grid[3] == "| free |  |  |"
     for bad in ("{{nope}}", "{{cell dual-m9 11 ub}}", "{{cell dual-m9 10 colour}}", "{{family x certified}}"):
         with pytest.raises(ValueError):
             render_readme(bad, res)

@@ -14,6 +14,7 @@ import pytest
 
 from layout_opt.atlas import run
 from layout_opt.atlas.cache import DirectoryStore
+from layout_opt.atlas.cell import PROOFS
 from layout_opt.atlas.report import comparison_rows, render_readme, table_csv, table_md
 from layout_opt.config.atlas import load_atlas
 from layout_opt.config.layout_file import load_layout
@@ -42,7 +43,7 @@ def test_every_cell_is_committed_with_a_proven_bound_and_a_layout(atlas):
         assert math.isfinite(r.lb) and r.lb <= r.ub and r.layout is not None, (r.family, r.n)
         assert r.lb >= r.closed_form - 1e-9 * r.closed_form  # never below the closed form it starts from
         assert r.certified == (r.ub - r.lb <= 1e-6 and not r.incumbent.get("degenerate")), (r.family, r.n)
-        assert r.proof in ("closed form", "relaxation dual", "piece floors", "exhaustive")
+        assert r.proof in PROOFS
 
 
 def test_every_committed_layout_loads_lies_on_its_mount_and_has_its_value(atlas):
@@ -79,3 +80,42 @@ def test_tables_and_write_up_regenerate_from_the_committed_cache(atlas):
     assert (OUT / "README.md").read_text() == readme
     for fam in {c.family for c in atlas.spec.cells}:
         assert (OUT / "figures" / f"{fam}.png").stat().st_size > 10_000
+
+
+def test_the_write_ups_statements_hold_in_the_data(atlas):
+    """What README.template.md says in words (the numbers are placeholders; these are its claims)."""
+    cells = {(r.family, r.n): r for r in atlas.rows()}
+
+    def fam(label):
+        return {n: r for (f, n), r in cells.items() if f == label}
+
+    for a, b in (("triad-aligned-m6", "triad-free-m6"), ("triad-aligned-m12", "triad-free-m12")):
+        assert fam(a).keys() == fam(b).keys()
+        for n, r in fam(a).items():  # a triad's orientation does not matter
+            assert abs(r.ub - fam(b)[n].ub) < 1e-9 and r.certified == fam(b)[n].certified
+    for r in fam("model9-valid").values():  # certified exactly where model 9 reaches the sphere's bound
+        assert r.certified == (r.ub - r.closed_form <= 1e-6)
+    assert all(r.certified for n, r in fam("sphere-tangent-m11").items() if n >= 12)
+    d11 = fam("dual-tangent-m11")
+    assert [n for n, r in d11.items() if not r.certified] == [12, 14, 18]
+    d6 = fam("dual-tangent-m6")
+    assert [n for n, r in d6.items() if not r.certified] == [6, 10]
+    d9 = fam("dual-tangent-m9")
+    assert all(r.certified for r in d9.values())
+    assert [n for n, r in d9.items() if r.ub - r.closed_form <= 1e-9] == [12, 24]
+    for n, r in fam("cube-free-m6").items():  # at equal bounding radius the cube never beats the sphere
+        assert r.gdop_normalised >= fam("sphere-free-m6")[n].ub - 1e-9
+        if r.certified:  # ... and its certified optima sit at the corners
+            assert abs(r.gdop_normalised - math.sqrt(18 / n)) < 1e-6
+            pos = np.abs(np.array(load_layout(OUT / "layouts" / f"cube-free-m6-n{n}.yaml").positions)) / 0.035
+            assert np.max(np.abs(pos - 1)) < 1e-6
+    assert [n for n, r in fam("model9-valid").items() if not r.certified] == [10, 11, 13, 14]
+    assert [n for n, r in fam("sphere-free-m6").items() if not r.certified] == [7]
+    assert [n for n, r in fam("sphere-tangent-m11").items() if not r.certified] == [11]
+    assert d11[14].incumbent["degenerate"]
+    strict = sorted((r.family, r.n) for r in atlas.rows() if r.strict)
+    assert strict == [("dual-tangent-m6", 6), ("dual-tangent-m6", 10), ("triad-aligned-m12", 15),
+                      ("triad-aligned-m6", 15), ("triad-free-m12", 15), ("triad-free-m6", 15)]
+    for label in ("board-free-m6", "board-triad-m6", "cylinder-aspect1-m6", "cylinder-aspect2-m6"):
+        for r in fam(label).values():  # their proven bound is above the closed form everywhere
+            assert r.lb > r.closed_form * 1.001 and r.proof == "relaxation dual"

@@ -6,7 +6,8 @@ The write-up template is Markdown with placeholders that are replaced by numbers
 
 * ``{{cells}}``, ``{{certified}}``, ``{{pending}}``, ``{{largest_gap}}`` (value, family and N),
   ``{{largest_gap_percent}}``, ``{{summary}}`` (a table per family), ``{{skipped}}``, ``{{comparison}}``
-  (the reference table's comparison, see :func:`comparison_rows`), ``{{proofs}}`` (cells per proof);
+  (the reference table's comparison, see :func:`comparison_rows`), ``{{proofs}}`` (cells per proof),
+  ``{{cell_minutes}}`` (the cells' computing time, summed, in minutes);
 * ``{{cell FAMILY N FIELD [FORMAT]}}`` - one number of one cell; FIELD is a column of :data:`COLUMNS`
   (e.g. ``ub``, ``lb``, ``gap``, ``gap_percent``, ``ub_over_closed_form_percent``), FORMAT a Python format
   spec (default ``.6f`` for numbers);
@@ -223,8 +224,10 @@ def comparison_rows(result, reference: list[dict], mapping: dict[str, str], *, c
         n = int(ref["n"])
         mine = rows.get((fam, n))
         val = float(ref[column])
+        rc = ref.get("certified")
         out.append({"reference_family": ref["family"], "family": fam, "n": n, "reference": val,
-                    "ub": mine["ub"] if mine else math.nan,
+                    "reference_certified": rc in (True, "true", "True"),
+                    "ub": mine["ub"] if mine else math.nan, "certified": bool(mine and mine["certified"]),
                     "difference": (mine["ub"] - val) if mine else math.nan})
     return out
 
@@ -232,14 +235,17 @@ def comparison_rows(result, reference: list[dict], mapping: dict[str, str], *, c
 def _comparison_md(rows) -> str:
     if not rows:
         return "(no reference table)"
-    lines = ["| sweep family | atlas family | N | sweep | atlas UB | atlas - sweep |", "|---|---|---|---|---|---|"]
+    lines = ["| reference family | atlas family | N | reference | certified there | atlas UB | certified here | "
+             "atlas - reference |", "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['reference_family']} | {r['family']} | {r['n']} | {r['reference']:.6f} | "
-                     f"{_num(r['ub'])} | {r['difference']:.2e} |")
+                     f"{'yes' if r['reference_certified'] else 'no'} | {_num(r['ub'])} | "
+                     f"{'yes' if r['certified'] else 'no'} | {r['difference']:.2e} |")
     better = sum(1 for r in rows if r["difference"] < -1e-9)
     worse = sum(1 for r in rows if r["difference"] > 1e-9)
     lines += ["", f"{len(rows)} cells compared: {better} better in the atlas, {worse} worse, "
-                  f"{len(rows) - better - worse} equal (within 1e-9)."]
+                  f"{len(rows) - better - worse} equal (within 1e-9); certified: "
+                  f"{sum(r['certified'] for r in rows)} here, {sum(r['reference_certified'] for r in rows)} there."]
     return "\n".join(lines)
 
 
@@ -329,6 +335,7 @@ def render_readme(template: str, result, *, comparison: list[dict] | None = None
         "skipped": "\n".join(f"* {f}, N = {n}: {w}" for f, n, w in result.spec.skipped) or "none",
         "comparison": _comparison_md(comparison or []),
         "proofs": ", ".join(f"{k}: {v}" for k, v in sorted(proofs.items())),
+        "cell_minutes": f"{sum(r['time_s'] for r in rows) / 60:.0f}",
     }
 
     def name(m):

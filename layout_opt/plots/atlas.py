@@ -61,7 +61,7 @@ def family_figure(family: str, rows: list[dict]) -> Figure:
 
 def overview_figure(rows: list[dict]) -> Figure:
     """Every family's best value above its closed-form bound, in percent, vs N (hollow where open)."""
-    fig = new_figure(11.0, 6.0)
+    fig = new_figure(13.0, 6.0)
     ax = fig.add_subplot(1, 1, 1)
     fams: dict[str, list] = {}
     for r in rows:
@@ -82,5 +82,7 @@ def overview_figure(rows: list[dict]) -> Figure:
     ax.set_ylabel("best value above the closed-form bound [%] (symlog)")
     ax.set_title("every family against its own closed-form bound (filled: certified global optimum)", fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, ncol=2, loc="upper right")
+    ns = sorted({r["n"] for r in rows})
+    ax.set_xticks(ns)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     return fig

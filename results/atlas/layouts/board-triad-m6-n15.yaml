@@ -1,0 +1,27 @@
+name: atlas-board-triad-m6-n15
+description: best of 4 starts of layout-opt optimize (ipopt, seed 0)
+source: layout-opt optimize, problem atlas-board-triad-m6-n15
+status: optimised
+size: 0.04
+units:
+- [A1, A2, A3]
+- [A4, A5, A6]
+- [A7, A8, A9]
+- [A10, A11, A12]
+- [A13, A14, A15]
+accelerometers:
+- {name: A1, position: [0.04, -0.025, 0.0], axis: [1.0, 0.0, 0.0]}
+- {name: A2, position: [0.04, -0.025, 0.0], axis: [0.0, 1.0, 0.0]}
+- {name: A3, position: [0.04, -0.025, 0.0], axis: [0.0, 0.0, 1.0]}
+- {name: A4, position: [-0.04, 0.025, 0.0], axis: [1.0, 0.0, 0.0]}
+- {name: A5, position: [-0.04, 0.025, 0.0], axis: [0.0, 1.0, 0.0]}
+- {name: A6, position: [-0.04, 0.025, 0.0], axis: [0.0, 0.0, 1.0]}
+- {name: A7, position: [-0.04, -0.025, 0.0], axis: [1.0, 0.0, 0.0]}
+- {name: A8, position: [-0.04, -0.025, 0.0], axis: [0.0, 1.0, 0.0]}
+- {name: A9, position: [-0.04, -0.025, 0.0], axis: [0.0, 0.0, 1.0]}
+- {name: A10, position: [-0.04, 0.025, 0.0], axis: [1.0, 0.0, 0.0]}
+- {name: A11, position: [-0.04, 0.025, 0.0], axis: [0.0, 1.0, 0.0]}
+- {name: A12, position: [-0.04, 0.025, 0.0], axis: [0.0, 0.0, 1.0]}
+- {name: A13, position: [0.04, 0.025, 0.0], axis: [1.0, 0.0, 0.0]}
+- {name: A14, position: [0.04, 0.025, 0.0], axis: [0.0, 1.0, 0.0]}
+- {name: A15, position: [0.04, 0.025, 0.0], axis: [0.0, 0.0, 1.0]}
