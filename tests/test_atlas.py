@@ -287,3 +287,34 @@ def test_three_triads_bound_holds_for_random_points_and_is_attained():
     best = Layout(name="t", size=1.0, positions=np.repeat(ring, 3, axis=0), axes=np.tile(eye, (3, 1)))
     assert evaluate_model(best, "6").indices.gdop == pytest.approx(lb, abs=1e-12)  # so 8/3 + eps would be false
     assert three_triads_bound(dataclasses.replace(p, n=12)) is None
+
+
+def test_three_dual_units_bound_holds_for_random_points_and_is_attained():
+    from layout_opt.atlas.cell import three_dual_units_bound
+
+    p, _ = problem_from_mapping({"name": "t", "n": 6, "size": 1.0, "units": "dual", "axes": "tangent",
+                                 "model": "6"})
+    lb = three_dual_units_bound(p)
+    assert lb == pytest.approx(math.sqrt(10 / 3), abs=1e-14)
+    rng = np.random.default_rng(5)
+
+    def gdop(pts):
+        pos, ax = [], []
+        for q in pts:
+            a = np.cross(q, rng.normal(size=3))
+            a /= np.linalg.norm(a)
+            pos += [q, q]
+            ax += [a, np.cross(q, a)]
+        return evaluate_model(Layout(name="d", size=1.0, positions=np.array(pos), axes=np.array(ax)), "6").indices.gdop
+
+    for _ in range(300):
+        pts = rng.normal(size=(3, 3))
+        pts /= np.linalg.norm(pts, axis=1, keepdims=True)
+        g = gdop(pts)
+        c = np.array([pts[0] @ pts[1], pts[0] @ pts[2], pts[1] @ pts[2]])
+        u = (1 + c) / 2  # the derivation's intermediate bound (3 - S2) / (1 - S2 + 2 u u u) <= GDOP^2 ...
+        assert g * g >= (3 - np.sum(u * u)) / (1 - np.sum(u * u) + 2 * np.prod(u)) * (1 - 1e-9)
+        assert g >= lb  # ... and the bound itself
+    ring = np.array([[math.cos(t), math.sin(t), 0.0] for t in (0, 2 * math.pi / 3, 4 * math.pi / 3)])
+    assert gdop(ring) == pytest.approx(lb, abs=1e-12)
+    assert three_dual_units_bound(dataclasses.replace(p, axes="free")) is None

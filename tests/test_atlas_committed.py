@@ -99,7 +99,7 @@ def test_the_write_ups_statements_hold_in_the_data(atlas):
     d11 = fam("dual-tangent-m11")
     assert [n for n, r in d11.items() if not r.certified] == [12, 14, 18]
     d6 = fam("dual-tangent-m6")
-    assert [n for n, r in d6.items() if not r.certified] == [6, 10]
+    assert [n for n, r in d6.items() if not r.certified] == [10] and d6[6].proof == "2-design argument"
     d9 = fam("dual-tangent-m9")
     assert all(r.certified for r in d9.values())
     assert [n for n, r in d9.items() if r.ub - r.closed_form <= 1e-9] == [12, 24]
@@ -114,7 +114,7 @@ def test_the_write_ups_statements_hold_in_the_data(atlas):
     assert [n for n, r in fam("sphere-tangent-m11").items() if not r.certified] == [11]
     assert d11[14].incumbent["degenerate"]
     strict = sorted((r.family, r.n) for r in atlas.rows() if r.strict)
-    assert strict == [("dual-tangent-m6", 6), ("dual-tangent-m6", 10), ("triad-aligned-m12", 15),
+    assert strict == [("dual-tangent-m6", 10), ("triad-aligned-m12", 15),
                       ("triad-aligned-m6", 15), ("triad-free-m12", 15), ("triad-free-m6", 15)]
     for label in ("board-free-m6", "board-triad-m6", "cylinder-aspect1-m6", "cylinder-aspect2-m6"):
         for r in fam(label).values():  # their proven bound is above the closed form everywhere

@@ -13,8 +13,8 @@ same cell gives the same numbers inline, in a process pool or on a Dask worker. 
   - ``piece floors``: the branch and bound over the problem's pieces (model-9 type patterns, cube face
     patterns), each bounded by the closed form and by the dual cuts;
   - ``exhaustive``: every piece evaluated exactly (dual units under model 9, :mod:`.exact`);
-  - ``2-design argument``: the quantitative form of the argument for three triads on the sphere
-    (:func:`three_triads_bound`);
+  - ``2-design argument``: the quantitative form of the argument for three triads and for three dual units on
+    the sphere (:func:`three_triads_bound`, :func:`three_dual_units_bound`);
 
 * ``certified`` - ub - lb <= ``CERTIFY_TOL`` (1e-6) and the best layout not degenerate;
 * ``strict`` - why the closed form cannot be attained where that is known (a spherical 2-design argument),
@@ -36,7 +36,7 @@ import numpy as np
 
 __all__ = ["ATLAS_FORMAT", "CERTIFY_TOL", "SearchSettings", "AtlasCell", "CellResult", "run_cell", "cell_key"]
 
-ATLAS_FORMAT = 2  # part of every cache key: bump when a cell's computation changes its numbers
+ATLAS_FORMAT = 3  # part of every cache key: bump when a cell's computation changes its numbers
 CERTIFY_TOL = 1e-6
 PROOFS = ("closed form", "relaxation dual", "piece floors", "exhaustive", "2-design argument")
 
@@ -164,7 +164,7 @@ def _strict_reason(problem) -> str | None:
     need = (f"for {what} the closed form needs A and D isotropic and B = 0, i.e. the m = {m} unit points must "
             f"be a spherical 2-design (sum r^ = 0, sum r^ r^T = (m/3) I)")
     if m == 3:
-        return need + ": three unit vectors summing to zero are coplanar, so their second moment is not I"
+        return need + ": three unit vectors summing to zero are coplanar, so their second moment is not (m/3) I"
     if m == 5:
         return need + ": no 5-point spherical 2-design exists (Mimura 1990; tests/test_sweep.py checks it numerically)"
     return None
@@ -189,6 +189,32 @@ def three_triads_bound(problem) -> float | None:
     if objective_name(problem) != "gdop":
         return None
     return math.nextafter(math.sqrt(8.0 / 3.0) * (1 - 1e-15), -math.inf)
+
+
+def three_dual_units_bound(problem) -> float | None:
+    """sqrt(10/3) for three tangent dual units on the sphere |r| = a (N = 6), a proven lower bound of GDOP.
+
+    A tangent dual unit at the unit point p with axes a, b (a x b = p) adds I - p p^T to both diagonal blocks of
+    M and -[p]x, [p]x off the diagonal, so M = [[A, B], [-B, A]] (B antisymmetric) is the real form of the
+    Hermitian H = A - i B = sum_k 2 q_k q_k^*, q_k = (a_k + i b_k) / sqrt 2 (the circular unit vector about
+    p_k), and tr M^-1 = 2 tr H^-1 = tr G^-1 with G = Q^* Q the Gram matrix of the three q_k. For 3 x 3 Hermitian
+    G with unit diagonal, tr G^-1 = (3 - S2) / det G with S2 = sum |G_jk|^2 and
+    det G = 1 - S2 + 2 Re(G12 G23 G31) <= 1 - S2 + 2 u12 u13 u23, where |G_jk| = u_jk = (1 + p_j . p_k) / 2.
+    So GDOP^2 >= 10/3 follows from g = 7 S2 - 20 u12 u13 u23 - 1 >= 0. With c_jk = p_j . p_k = -1/2 + d_jk,
+    d = sum d_jk = |p1 + p2 + p3|^2 / 2 >= 0 and r = |(d_jk)| <= 3 sqrt(3) / 2 (|c_jk| <= 1), exactly
+    g = 9/8 d - 5/8 d^2 + 19/8 r^2 - 5/2 d12 d13 d23; with |d12 d13 d23| <= (r / sqrt 3)^3, r >= d / sqrt 3 and
+    19/8 r^2 - 5/(6 sqrt 3) r^3 increasing for r <= 19 sqrt(3) / 10, g >= d (9/8 + d/6 - 5 d^2 / 54) >= 0 for
+    0 <= d <= 9/2 (which holds). Equality: three points on a great circle 120 degrees apart. Every model's
+    effective GDOP is at least the 6-column one.
+    """
+    if (problem.mount != "sphere" or problem.symmetry is not None or problem.units != "dual" or problem.n != 6
+            or problem.axes != "tangent"):
+        return None
+    from .structure import objective_name
+
+    if objective_name(problem) != "gdop":
+        return None
+    return math.nextafter(math.sqrt(10.0 / 3.0) * (1 - 1e-15), -math.inf)
 
 
 def _layout_facts(problem, layout) -> tuple[dict, float, float]:
@@ -305,6 +331,12 @@ def run_cell(cell: AtlasCell) -> CellResult:
         detail = ("three triads on the sphere: GDOP^2 >= 3/m + tr((c I - C)^-1) >= 1 + 5/3 with C the centred second "
                   "moment of the three points (rank <= 2: they are coplanar) and c = tr C <= 3, so GDOP >= sqrt(8/3) "
                   "(layout_opt.atlas.cell.three_triads_bound)")
+    special = three_dual_units_bound(p)
+    if special is not None and special > lb:
+        lb, proof = special, "2-design argument"
+        detail = ("three tangent dual units on the sphere: GDOP^2 = tr G^-1 for the Gram matrix G of their circular "
+                  "unit vectors, >= (3 - S2) / (1 - S2 + 2 u12 u13 u23) with u_jk = (1 + p_j.p_k) / 2, which is "
+                  ">= 10/3 on every triple of unit points (layout_opt.atlas.cell.three_dual_units_bound)")
     if layout is not None:
         ind, norm, radius = _layout_facts(p, layout)
     else:
