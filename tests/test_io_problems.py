@@ -1,8 +1,9 @@
 """Every committed ``problems/**/*.yaml`` loads through the loader of the command that reads it (fast: no solve).
 
 Layout files (``layouts/`` directories) through ``load_layout``; pareto problems through the pareto command's
-loader; sweeps through ``load_sweep``; the verify table spec through its keys and every file it names; every
-other file as a problem file (its reference layouts and ``sensitivity:`` section included).
+loader; sweeps through ``load_sweep``; atlases through ``load_atlas``; the verify table spec through its keys
+and every file it names; every other file as a problem file (its reference layouts and ``sensitivity:``
+section included).
 """
 
 from __future__ import annotations
@@ -36,6 +37,11 @@ def load_any(path: Path, root: Path = PROBLEMS) -> str:
     if rel.parts[0] == "sweeps":
         assert load_sweep(path).tasks
         return "sweep"
+    if rel.parts[0] == "atlas":
+        from layout_opt.config.atlas import load_atlas
+
+        assert load_atlas(path).cells
+        return "atlas"
     if rel == Path("verify", "table.yaml"):
         spec = read_yaml_mapping(path, what="verify table spec")
         if set(spec) != {"problems", "layouts"}:
@@ -55,7 +61,7 @@ def load_any(path: Path, root: Path = PROBLEMS) -> str:
 
 def test_there_are_files_of_every_kind():
     kinds = {load_any(p) for p in FILES}
-    assert kinds == {"layout", "pareto", "sweep", "verify table", "problem"}
+    assert kinds == {"layout", "pareto", "sweep", "verify table", "problem", "atlas"}
     assert len(FILES) >= 30
 
 

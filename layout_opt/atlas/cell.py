@@ -153,9 +153,16 @@ class CellResult:
         return cls(**vals)
 
 
+def _plain_sphere(problem) -> bool:
+    """The sphere |r| = a without a symmetry constraint (the mount registry's class, not its variant)."""
+    from ..geometry.registry import Sphere
+
+    return type(problem.mounting) is Sphere
+
+
 def _strict_reason(problem) -> str | None:
     """Why the closed form cannot be attained (spherical 2-design arguments), or None if not known."""
-    if problem.mount != "sphere" or problem.symmetry is not None or problem.units == "single":
+    if not _plain_sphere(problem) or problem.units == "single":
         return None
     m = problem.n_units
     what = "dual units" if problem.units == "dual" else "triads"
@@ -182,7 +189,7 @@ def three_triads_bound(problem) -> float | None:
     attained by three points on a great circle 120 degrees apart (s = 0, g1 = g2 = 3/2). Every model's
     effective GDOP is at least the 6-column one, so the bound holds under each.
     """
-    if problem.mount != "sphere" or problem.symmetry is not None or problem.units != "triaxial" or problem.n != 9:
+    if not _plain_sphere(problem) or problem.units != "triaxial" or problem.n != 9:
         return None
     from .structure import objective_name
 
@@ -207,8 +214,7 @@ def three_dual_units_bound(problem) -> float | None:
     0 <= d <= 9/2 (which holds). Equality: three points on a great circle 120 degrees apart. Every model's
     effective GDOP is at least the 6-column one.
     """
-    if (problem.mount != "sphere" or problem.symmetry is not None or problem.units != "dual" or problem.n != 6
-            or problem.axes != "tangent"):
+    if not _plain_sphere(problem) or problem.units != "dual" or problem.n != 6 or problem.axes != "tangent":
         return None
     from .structure import objective_name
 
@@ -246,7 +252,7 @@ def run_cell(cell: AtlasCell) -> CellResult:
     nodes: dict[str, Any] = {"what": "", "leaves": 1, "relaxations": 0, "explored": 0, "pruned": 0, "open": 1}
     proof, detail = "closed form", ""
     lb = cf
-    if p.mount == "sphere" and p.model == "9" and p.units == "dual" and p.symmetry is None and obj is not None:
+    if _plain_sphere(p) and p.model == "9" and p.units == "dual" and obj is not None:
         ex = dual_model9_exact(p.n_units, objective_columns(obj))
         if ex.value_sq is None:
             raise ValueError(f"{p.name}: no face-point pattern of {p.n_units} dual units is observable")

@@ -81,14 +81,17 @@ def model9_single_groups(model: str = "9") -> tuple[TrigGroup, ...]:
 
 def count_search(problem) -> CountSearch | None:
     """The :class:`~.bnb.CountSearch` of a problem, or None when it has no group structure here."""
+    from ..geometry.registry import Cube, Cylinder, Plane, Sphere
+
     obj = objective_name(problem)
     if obj is None or problem.symmetry is not None or problem.min_separation or problem.keep_out:
         return None
+    mount = problem.mounting
     cols = objective_columns(obj)
     floor = problem._bound_traces()
     m = problem.compiled_model
     k = problem.n_units
-    if problem.mount == "sphere" and problem.model == "9" and problem.units == "single":
+    if type(mount) is Sphere and problem.model == "9" and problem.units == "single":
         from ..geometry.model9 import model9_single_patterns, types_of_counts
         from ..geometry.registry import _types_label
 
@@ -96,7 +99,7 @@ def count_search(problem) -> CountSearch | None:
         return CountSearch(model9_single_groups(m), np.array(pats, dtype=int), cols, k, floor,
                            "model-9 type-count pattern",
                            leaf_labels=lambda i: _types_label(types_of_counts(pats[i])), pieces=True)
-    if problem.mount == "cube" and problem.max_per_face is None:
+    if isinstance(mount, Cube) and problem.max_per_face is None:
         groups = []
         for f in range(6):
             axis, sign = f // 2, (1.0 if f % 2 == 0 else -1.0)
@@ -116,7 +119,7 @@ def count_search(problem) -> CountSearch | None:
         return CountSearch(tuple(groups), np.array(pats, dtype=int), cols, k, floor, "cube face-count pattern",
                            leaf_labels=lambda i: "cube faces " + " ".join(
                                f"{names[f]}:{c}" for f, c in enumerate(pats[i]) if c), pieces=True)
-    if problem.mount == "plane":
+    if isinstance(mount, Plane):
         beta = problem.half_width / problem.size
         kind = _unit_kind(problem, _EYE[:, [0, 1]])
         if kind is None:
@@ -134,7 +137,7 @@ def count_search(problem) -> CountSearch | None:
         leaves = _canonical_compositions(k, 4, perms)
         return CountSearch(tuple(groups), leaves, cols, k, floor, "units per board quadrant",
                            leaf_labels=lambda i: "quadrants " + "/".join(str(int(v)) for v in leaves[i]))
-    if problem.mount == "cylinder":
+    if isinstance(mount, Cylinder):
         kind = _unit_kind(problem, None)
         if kind is None:
             return None

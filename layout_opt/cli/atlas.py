@@ -3,7 +3,9 @@
 Output directory (default ``results/atlas/<name>``)::
 
     cache/<key>.json       one finished cell each, written the moment it finishes (resume: kept cells are
-                           never recomputed; the key hashes the cell's problem and search settings)
+                           never recomputed; the key hashes the cell's problem and search settings); the
+                           report lists the atlas's cells in the manifest (a cache file of a cell the atlas no
+                           longer has is dropped with the next report)
     table.csv, table.md    one row per cell: UB, LB, gap, certificate, proof, B&B counts, layout file
     atlas.json             every cell's data (pending cells by name)
     figures/<family>.png   best value, proven band and closed form vs N, gap to the bound in percent
@@ -131,6 +133,9 @@ def write_atlas(out: Path, result, *, force: bool = False) -> None:
         atomic_write_text(tmp / "table.md", table_md(result))
         atomic_write_text(tmp / "atlas.json", dump_json(atlas_json(result)))
         for r in result.rows():
+            # the cache as of this report, listed in the manifest like every file of the run (the run itself
+            # writes each cell into OUT/cache/ the moment it finishes)
+            _keep_cache_file(out / "cache" / f"{r.key}.json", tmp / "cache" / f"{r.key}.json", dump_json(r.to_dict()))
             if r.layout is not None:
                 atomic_write_text(tmp / layout_path(r), dump_yaml(r.layout))
         fams: dict[str, list] = {}
@@ -142,3 +147,23 @@ def write_atlas(out: Path, result, *, force: bool = False) -> None:
             save_figure(overview_figure(rows), tmp / "figures" / "overview.png")
         if readme is not None:
             atomic_write_text(tmp / "README.md", readme)
+
+
+def _keep_cache_file(old: Path, new: Path, text: str) -> None:
+    """``new`` with ``text``: a hard link to ``old`` when it already holds exactly that (the file the run wrote
+    when the cell finished keeps its inode and time), else a fresh file."""
+    import os
+    import shutil
+
+    try:
+        same = old.read_text(encoding="utf-8") == text
+    except OSError:
+        same = False
+    if same:
+        new.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            os.link(old, new)
+        except OSError:
+            shutil.copy2(old, new)
+        return
+    atomic_write_text(new, text)
