@@ -79,7 +79,7 @@ def cluster(tmp_path):
                 p.terminate()
         for p in procs:
             try:
-                p.wait(timeout=10)
+                p.wait(timeout=3)
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
