@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 
 from .geometry import UNIT_SIZES, SphereParameterisation, check_units
 from .geometry.base import MountError, SubProblem
+from .geometry.board import Board
 from .geometry.constraints import MountConstraints
 from .geometry.registry import MOUNT_NAMES, Mount, mount_class, mount_of, plane_resolution_note
 from .geometry.sites import SiteSet
@@ -81,6 +82,9 @@ class DesignProblem:
         Epsilon constraints term <= max (imposed as T - max^2 <= 0).
     sensitivity : str or None
         The validated ``sensitivity:`` section as JSON (hashable), needed by the ``sensitivity`` term.
+    crb : str or None
+        The validated ``crb:`` section as JSON (hashable; :meth:`CRBTermSpec.to_dict
+        <layout_opt.crb.worst.CRBTermSpec.to_dict>` keys), needed by ``crb_worst`` and ``crb_f_alpha_worst``.
     isolable : (float, float) or None
         "Every single fault isolable": (smallest angle between parity vectors [deg], smallest
         detectability P_ii) as smooth constraints (layout_opt.redundancy.isolability_function).
@@ -99,7 +103,13 @@ class DesignProblem:
         Cube: at most this many units assigned to one face.
     max_pieces : int
         At most this many discrete pieces (cube face patterns, model-9 single-unit type patterns, orbit
-        combinations) are searched, in their stated order; the result says how many of how many.
+        combinations, board face/orientation patterns) are searched, in their stated order; the result says how
+        many of how many.
+    board : Board or None
+        Board features (plane and stack): outline, keep-outs, faces, part axes and orientations, footprint
+        (:class:`~layout_opt.geometry.board.Board`).
+    spacing : float or None
+        The stack's distance between the two boards' mid-planes [m].
     certify_tol : float
         A result is certified when the best value is within this of the closed-form bound.
     """
@@ -116,6 +126,7 @@ class DesignProblem:
     certify_tol: float = 1e-6
     description: str = field(default="", compare=False)
     sensitivity: str | None = None
+    crb: str | None = None
     isolable: tuple[float, float] | None = None
     half_width: float | None = None
     height: float | None = None
@@ -125,6 +136,8 @@ class DesignProblem:
     keep_out: tuple = ()
     max_per_face: int | None = None
     max_pieces: int = 8
+    board: Board | None = None
+    spacing: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "model", str(self.model))
@@ -187,16 +200,34 @@ class DesignProblem:
                 f"got n = {self.n}", key="constraints")
         if self.isolable is not None and not 0 < self.isolable[0] < 90:
             raise ProblemError(f"min_angle_deg must be in (0, 90), got {self.isolable[0]!r}", key="constraints")
+        if self.crb is not None:
+            try:
+                spec = self.crb_spec
+            except (ValueError, TypeError) as exc:
+                raise ProblemError(f"invalid crb section: {exc}", key="crb") from None
+            if isinstance(spec.sigma, tuple) and len(spec.sigma) != self.n:
+                raise ProblemError(f"sigma lists {len(spec.sigma)} noise levels; the problem has n = {self.n} "
+                                   "sensing axes (give one number or one per axis)", key="crb.sigma")
+
+    @property
+    def crb_spec(self):
+        """The :class:`~layout_opt.crb.worst.CRBTermSpec` of the ``crb:`` section (None without one)."""
+        if self.crb is None:
+            return None
+        from .crb.worst import crb_spec_from_json
+
+        return crb_spec_from_json(self.crb)
 
     def term_context(self, *, setup: bool = True) -> TermContext:
         """The :class:`~layout_opt.terms.TermContext` of this problem (its model, size, N, units and, with
-        ``setup``, the sensitivity setup of its section; without, the section's JSON text)."""
+        ``setup``, the sensitivity setup and the CRB spec of its sections; without, the sections' JSON text)."""
         st = self.sensitivity
         if setup and self.sensitivity is not None:
             from .symbolic import sensitivity_setup_from_json
 
             st = sensitivity_setup_from_json(self.sensitivity)
-        return TermContext(model=self.model, size=self.size, n=self.n, units=self.units, sensitivity=st)
+        return TermContext(model=self.model, size=self.size, n=self.n, units=self.units, sensitivity=st,
+                           crb=self.crb_spec if setup else self.crb)
 
     def _check_model(self) -> None:
         m, units, axes = self.model, self.units, self.axes
@@ -261,7 +292,8 @@ class DesignProblem:
     def mount_constraints(self) -> MountConstraints:
         return MountConstraints(min_separation=self.min_separation,
                                 keep_out=tuple((tuple(map(float, d)), float(b)) for d, b in self.keep_out),
-                                unit_size=self.unit_size, size=self.size)
+                                unit_size=self.unit_size, size=self.size,
+                                board=self.mounting.constraint_rows(self))  # a board's own rows (None elsewhere)
 
     # -- structure ------------------------------------------------------------------------------
     @property
@@ -291,6 +323,8 @@ class DesignProblem:
         out = []
         if self.sensitivity is not None:
             out.append(("sensitivity", self.sensitivity))
+        if self.crb is not None:
+            out.append(("crb", self.crb))
         if self.isolable is not None:
             out.append(("isolable", self.isolable))
         if self.mount_constraints.active and not self.mounting.enumerated:
@@ -360,7 +394,12 @@ class DesignProblem:
         with u perpendicular to r and A, D isotropic, B = 0.
         """
         rho = self.mount_radius / self.size
-        return {k: t.bound(self.n, rho, self.units) for k, t in TERMS.items() if t.bound is not None}
+        out = {k: t.bound(self.n, rho, self.units) for k, t in TERMS.items() if t.bound is not None}
+        # the mount's own geometry may bound sharper (a board: in-plane vs out-of-plane moment arms)
+        for k, v in self.mounting.geometry_bounds(self).items():
+            if k in out and math.isfinite(v):
+                out[k] = max(out[k], v)
+        return out
 
     def value_of(self, indices: dict[str, float]) -> float:
         """The reported objective value: the index itself for one index, else sum w index^2."""
@@ -395,6 +434,7 @@ class DesignProblem:
             + ([{"isolable": {"min_angle_deg": self.isolable[0], "min_detectability": self.isolable[1]}}]
                if self.isolable is not None else []),
             "sensitivity": None if self.sensitivity is None else json.loads(self.sensitivity),
+            "crb": None if self.crb is None else json.loads(self.crb),
             "certify_tol": self.certify_tol,
             "mount_parameters": self._mount_dict(),
             "bounding_radius": self.mount_radius,

@@ -63,6 +63,7 @@ from typing import Any
 import numpy as np
 
 from .model import Layout, evaluate_model, kernel
+from .optimize.solvers import FEAS_TOL, STATIONARY_RTOL, is_stationary, stationarity_tol
 from .problem import DesignProblem, SubProblem
 from .symbolic import INDEX_NAMES, index_traces
 
@@ -80,8 +81,10 @@ _FACE_NAMES = ("+x", "-x", "+y", "-y", "+z", "-z")
 class Tolerances:
     """Tolerances of the checks (all dimensionless; the objective is in squared-index units).
 
-    gradient : |Riemannian gradient of L| <= gradient * (1 + |f|)
-    feasibility : c_i <= feasibility * max_i^2
+    gradient : |Riemannian gradient of L| <= gradient * (1 + |f|) (the optimiser's stationarity rule,
+        :func:`layout_opt.optimize.is_stationary`, default STATIONARY_RTOL)
+    feasibility : c_i <= feasibility * scale_i (the optimiser's feasibility rule with each row's own
+        scale, :class:`layout_opt.symbolic.ConstraintRow`; default FEAS_TOL)
     active : c_i >= -active * max_i^2 counts as active
     dual : lambda_i >= -dual
     complementarity : |lambda_i c_i| <= complementarity
@@ -90,8 +93,8 @@ class Tolerances:
     tangent : a generator is tangent when its residual off the tangent space is <= tangent * |v|
     """
 
-    gradient: float = 1e-7
-    feasibility: float = 1e-8
+    gradient: float = STATIONARY_RTOL
+    feasibility: float = FEAS_TOL
     active: float = 1e-6
     dual: float = 1e-7
     complementarity: float = 1e-7
@@ -215,16 +218,26 @@ def kkt_conditions(grad: np.ndarray, cons: np.ndarray, jac: np.ndarray, scales: 
     active = tuple(int(i) for i in np.flatnonzero(cons >= -tol.active * scales)) if m else ()
     a_red = jac[list(active)].T if active else np.zeros((d, 0))
     lam_a = np.linalg.lstsq(a_red, -grad, rcond=None)[0] if active else np.zeros(0)
+    if active and np.min(lam_a) < -tol.dual:
+        # a degenerate active set (more active rows than free directions, e.g. a board's footprint, separation
+        # and edge rows at one unit) has many multiplier vectors; KKT asks for one with lambda >= 0: the
+        # non-negative least-squares one, when it fits the gradient as well
+        from scipy.optimize import nnls
+
+        lam_nn, _ = nnls(a_red, -grad, maxiter=50 * max(a_red.shape))
+        if np.linalg.norm(grad + a_red @ lam_nn) <= max(np.linalg.norm(grad + a_red @ lam_a), 1e-300) + \
+                tol.gradient * (1 + abs(fval)):
+            lam_a = lam_nn
     lam = np.zeros(m)
     lam[list(active)] = lam_a
     resid = grad + a_red @ lam_a
     gnorm = float(np.linalg.norm(resid)) if np.all(np.isfinite(resid)) else math.inf
-    gtol = tol.gradient * (1 + abs(fval))
+    gtol = stationarity_tol(fval, tol.gradient)
     viol = float(np.max(np.maximum(cons / scales, 0))) if m else 0.0
     compl = float(np.max(np.abs(lam * cons))) if m else 0.0
     dual_min = float(np.min(lam_a)) if active else 0.0
     checks = (
-        Check("stationarity", gnorm, gtol, gnorm <= gtol,
+        Check("stationarity", gnorm, gtol, is_stationary(gnorm, fval, tol.gradient),
               "|projected gradient of the Lagrangian| on the tangent space (gauge removed)"),
         Check("primal_feasibility", viol, tol.feasibility, viol <= tol.feasibility,
               "max (c_i / scale_i)_+ (epsilon constraints: (term^2 - max^2) / max^2)"),
@@ -422,9 +435,9 @@ def verify(problem: DesignProblem, layout: Layout, *, tol: Tolerances | None = N
                      "Gram-Schmidt components): null by construction, projected out")
 
     # -- first order -----------------------------------------------------------------------------
-    # scale of each constraint row: max^2 for epsilon constraints, 1 for the isolability rows (cos^2, P_ii)
-    maxes = np.ones(compiled.n_cons)
-    maxes[: len(problem.constraints)] = [m**2 for _, m in problem.constraints]
+    # scale of each constraint row (the optimiser's rule): max^2 for epsilon constraints, 2 d / a for a
+    # separation, 1 for the isolability rows (cos^2, P_ii) and keep-out cones
+    maxes = np.asarray(compiled.row_scales(), dtype=float).reshape(-1)
     # the piece's box bounds (the mount's: cube edges and corners, board edges, cylinder end rings) within
     # the activity tolerance are constraints too: lb_i - theta_i <= 0 (gradient -e_i) and theta_i - ub_i <= 0
     # (gradient +e_i), with multipliers >= 0 like every row c <= 0
@@ -549,7 +562,7 @@ def _verify_enumerated(problem: DesignProblem, layout: Layout, status: str | Non
     closed-form bound by the same rule as :func:`layout_opt.optimize.optimize`.
     """
     from .geometry.constraints import constraint_report
-    from .geometry.sites import enumerate_sites
+    from .geometry.sites import optimal_sites
 
     mount = problem.mounting
     try:
@@ -563,10 +576,14 @@ def _verify_enumerated(problem: DesignProblem, layout: Layout, status: str | Non
     rep = evaluate_model(lay, problem.model)
     ind = {"p_gdop": rep.indices.p_gdop, "w_gdop": rep.indices.w_gdop, "gdop": rep.indices.gdop}
     value = problem.value_of(ind)
-    best = enumerate_sites(problem.sites, problem.n, problem.units, problem.size, problem.model, problem.objective,
-                           min_separation=problem.min_separation, keep_out=problem.keep_out, name=problem.name)
-    rb = evaluate_model(best.layout, problem.model).indices
-    best_value = problem.value_of({"p_gdop": rb.p_gdop, "w_gdop": rb.w_gdop, "gdop": rb.gdop})
+    # the exact optimum over the site list: enumeration, or past its limit the branch and bound (which proves it)
+    best = optimal_sites(problem.sites, problem.n, problem.units, problem.size, problem.model, problem.objective,
+                         min_separation=problem.min_separation, keep_out=problem.keep_out, name=problem.name)
+    if best is None:
+        best_value = math.inf
+    else:
+        rb = evaluate_model(best.layout, problem.model).indices
+        best_value = problem.value_of({"p_gdop": rb.p_gdop, "w_gdop": rb.w_gdop, "gdop": rb.gdop})
     cons = problem.mount_constraints
     report = constraint_report(cons, lay.positions) if cons.active else {}
     viol = max([report.get("min_separation", {}).get("violation", 0.0)]
@@ -575,10 +592,14 @@ def _verify_enumerated(problem: DesignProblem, layout: Layout, status: str | Non
     feasible = viol <= 1e-12 and exact
     excess = value - best_value
     etol = 1e-9 * max(1.0, abs(best_value))
-    optimal = bool(feasible and math.isfinite(value) and excess <= etol)
+    # a branch and bound stopped at its node limit proves nothing beyond its bound: then optimal only at the bound
+    proven = best is not None and best.proof != "bound"
+    optimal = bool(feasible and math.isfinite(value) and excess <= etol and proven)
+    how = ("no finite selection" if best is None else f"{best.evaluated} selections enumerated" if best.proof ==
+           "enumeration" else f"{best.proof}, {best.nodes} relaxations, {best.evaluated} selections evaluated")
     checks = (
         Check("enumeration", float(excess), etol, optimal,
-              f"objective minus the exact optimum over the site list ({best.evaluated} selections enumerated)"),
+              f"objective minus the exact optimum over the site list ({how})"),
         Check("primal_feasibility", float(viol), 1e-12, viol <= 1e-12,
               "min_separation [m] and keep-out [deg] violations of the selection"),
     )
@@ -732,7 +753,7 @@ class StartsStudy:
 def relaxation_starts_study(problem: DesignProblem, candidates, *, starts: int = 12, sigma: float = 0.05,
                             seed: int = 0, solver: str = "ipopt", tol: float = 1e-6) -> StartsStudy:
     """Compare random starts with relaxation-seeded starts on a one-piece (sphere) problem."""
-    from .optimize import check_options, get_solver
+    from .optimize import check_options, get_solver, is_feasible
     from .optimize.multistart import piece_point, start_seeds
     from .relax import relax
 
@@ -750,9 +771,9 @@ def relaxation_starts_study(problem: DesignProblem, candidates, *, starts: int =
     seeds = start_seeds(seed, starts)
 
     def run(x0, s):
-        res = info.solve(compiled, x0, lb, ub, options=opts, seed=s)
-        pt = piece_point(problem, piece, np.clip(np.asarray(res.x), lb, ub))
-        ok = pt["max_violation"] <= 1e-8 and math.isfinite(pt["objective"])
+        res = info.solve(compiled, x0, lb, ub, options=opts, seed=s)  # the registry's door: clipped, polished
+        pt = piece_point(problem, piece, np.asarray(res.x))
+        ok = is_feasible(compiled, pt["theta"]) and math.isfinite(pt["objective"])
         return (pt["objective"] if ok else math.inf), res.status
 
     t0 = time.perf_counter()

@@ -146,8 +146,12 @@ def test_bnb_certifies_the_board_at_n8_and_bounds_n6_above_the_closed_form():
     p6 = _board_problem(6)
     s6 = count_search(p6)
     res6 = run_bnb(s6, Relaxation(s6.groups, s6.columns, 6), 1.8445767633 ** 2)
-    cf = p6.bound()
-    assert res6.root_bound > cf + 0.15 and res6.lower >= res6.root_bound - 1e-12 and res6.lower < 1.8445767633
+    from layout_opt.terms import TERMS
+
+    cf = p6.bound()  # the larger of the board's own bound and the trace bound with the bounding radius
+    trace = TERMS["gdop"].bound(6, p6.mount_radius / p6.size, "single")
+    assert res6.root_bound >= cf - 1e-12 and res6.root_bound > trace + 0.15
+    assert res6.lower >= res6.root_bound - 1e-12 and res6.lower < 1.8445767633
     assert res6.relaxations > 1 and res6.pruned + res6.open == res6.leaves
     # a better incumbent found later only lowers the bound to it and prunes more
     better = res6.with_upper(1.78 ** 2)

@@ -12,14 +12,19 @@ from pathlib import Path
 
 import pytest
 
-distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed "
-                                                        "(pip install 'layout-opt[cluster]')")
+try:
+    import distributed
+except ImportError as exc:  # the `test` extra installs it (CI runs this test): missing is a broken install
+    raise ImportError("tests/test_atlas_cluster.py needs dask.distributed: pip install -e '.[test]'") from exc
 
-from layout_opt.atlas import run  # noqa: E402
-from layout_opt.atlas.cache import DirectoryStore  # noqa: E402
-from layout_opt.atlas.report import table_csv  # noqa: E402
-from layout_opt.cli.main import main  # noqa: E402
-from layout_opt.config.atlas import atlas_from_mapping  # noqa: E402
+from layout_opt.atlas import run
+from layout_opt.atlas.cache import DirectoryStore
+from layout_opt.atlas.report import table_csv
+from layout_opt.cli.main import main
+from layout_opt.config.atlas import atlas_from_mapping
+
+#: the cluster's processes must be gone this many seconds after the test asked them to stop
+STOP_S = 5.0
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = {
@@ -74,6 +79,7 @@ def cluster(tmp_path):
             assert all(w.startswith("tcp://127.0.0.1:") for w in client.scheduler_info()["workers"])
         yield address
     finally:
+        t_stop = time.monotonic()
         for p in reversed(procs):
             if p.poll() is None:
                 p.terminate()
@@ -83,6 +89,8 @@ def cluster(tmp_path):
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
+        took = time.monotonic() - t_stop
+    assert all(p.poll() is not None for p in procs) and took < STOP_S, f"cluster stopped in {took:.1f} s"
 
 
 def _strip(csv_text: str) -> list[list[str]]:
@@ -91,6 +99,7 @@ def _strip(csv_text: str) -> list[list[str]]:
     return [[r[i] for i in keep] for r in rows]
 
 
+@pytest.mark.slow  # a real scheduler and two workers (about 8 s); CI runs the slow tests
 def test_atlas_on_a_dask_cluster_equals_the_local_run(cluster, tmp_path, capsys):
     spec = atlas_from_mapping(SMALL)
     local = run(spec)

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import pytest
 
-from layout_opt.cli.pareto import load_pareto_problem
 from layout_opt.config.common import read_yaml_mapping
 from layout_opt.config.layout_file import load_layout
+from layout_opt.config.pareto import load_pareto_problem
 from layout_opt.config.problem import load_problem_file
 from layout_opt.config.sensitivity import load_sensitivity_section
 from layout_opt.errors import InputError

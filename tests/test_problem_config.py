@@ -43,8 +43,9 @@ def _err(change: dict, *, drop: tuple = ()) -> str:
 
 CASES = [
     ({"colour": "red"}, "prob.yaml: colour: unknown key (allowed: name, description, n, size, mount, half_width, "
-                        "height, sites, symmetry, min_separation, keep_out, max_per_face, max_pieces, units, axes, "
-                        "model, objective, constraints, certify_tol, references, solver, sensitivity, pareto)"),
+                        "height, sites, symmetry, min_separation, keep_out, max_per_face, max_pieces, board, spacing, "
+                        "units, axes, "
+                        "model, objective, constraints, certify_tol, references, solver, sensitivity, crb, pareto)"),
     ({"n": 11}, "prob.yaml: n: n = 11 is not a multiple of the unit size 2 (units: dual)"),
     ({"n": 10, "units": "triaxial", "axes": "free", "model": "6"},
      "prob.yaml: n: n = 10 is not a multiple of the unit size 3 (units: triaxial)"),
@@ -67,8 +68,8 @@ CASES = [
      "prob.yaml: axes: model 11 assumes u.r = 0 for every sensor, which on the sphere means tangent axes; got "
      "axes: free (set axes: tangent)"),
     ({"model": "7"}, "prob.yaml: model: expected one of '6', '9', '11', '12', got '7'"),
-    ({"mount": "box"}, "prob.yaml: mount: expected one of 'sphere', 'cube', 'plane', 'cylinder' or 'sites', "
-                       "got 'box'"),
+    ({"mount": "box"}, "prob.yaml: mount: expected one of 'sphere', 'cube', 'plane', 'cylinder', 'sites' or "
+                       "'stack', got 'box'"),
     ({"size": -1}, "prob.yaml: size: expected a positive finite number (a [m]: sphere radius, cube half-side, "
                    "board half-length or cylinder radius), got -1"),
     # issue 4: mounts, symmetry, mounting constraints
@@ -100,11 +101,11 @@ CASES = [
      "prob.yaml: max_per_face: max_per_face = 1 leaves room for at most 6 units on the six faces, the problem "
      "has 12"),
     ({"objective": "gdp"},
-     "prob.yaml: objective: expected one of p_gdop, w_gdop, gdop, sensitivity, worst_failure_gdop, rate_gdop or "
-     "{weighted: {index: weight, ...}}, got 'gdp'"),
+     "prob.yaml: objective: expected one of p_gdop, w_gdop, gdop, sensitivity, worst_failure_gdop, rate_gdop, "
+     "crb_worst, crb_f_alpha_worst or {weighted: {index: weight, ...}}, got 'gdp'"),
     ({"objective": {"weighted": {"gdop": 1.0, "p": 2}}},
      "prob.yaml: objective: unknown index 'p' in weighted (allowed: p_gdop, w_gdop, gdop, sensitivity, "
-     "worst_failure_gdop, rate_gdop)"),
+     "worst_failure_gdop, rate_gdop, crb_worst, crb_f_alpha_worst)"),
     ({"objective": {"weighted": {"gdop": 0}}},
      "prob.yaml: objective: expected a positive finite number (weight of gdop), got 0"),
     ({"constraints": [{"index": "w_gdop", "max": 0.9}, {"index": "w_gdop", "max": 1, "limit": 1}]},
@@ -116,7 +117,8 @@ CASES = [
      "nlopt:LD_MMA, nlopt:LD_CCSAQ, nlopt:LD_LBFGS, nlopt:LN_COBYLA, nlopt:GN_ISRES, nlopt:G_MLSL_LDS, "
      "nlopt:AUGLAG)"),
     ({"solver": {"name": "ipopt", "options": {"maxiter": 5}}},
-     "prob.yaml: solver.options.maxiter: unknown option for solver ipopt (allowed: max_iter, tol, hessian)"),
+     "prob.yaml: solver.options.maxiter: unknown option for solver ipopt (allowed: max_iter, tol, hessian, "
+     "bound_relax_factor, constr_viol_tol)"),
     ({"solver": {"name": "ipopt", "options": {"max_iter": "many"}}},
      "prob.yaml: solver.options: option 'max_iter' of solver ipopt expects an integer, got 'many'"),
     ({"solver": {"name": "nlopt:G_MLSL_LDS"}, "constraints": [{"index": "w_gdop", "max": 0.9}]},

@@ -20,11 +20,11 @@ from __future__ import annotations
 import concurrent.futures as cf
 import dataclasses
 import multiprocessing
-import signal
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from ..optimize import interrupt
 from .cell import ATLAS_FORMAT, CERTIFY_TOL, AtlasCell, CellResult, SearchSettings, run_cell
 
 __all__ = ["AtlasSpec", "FamilyInfo", "AtlasResult", "run", "run_cell", "AtlasCell", "CellResult",
@@ -75,8 +75,15 @@ class AtlasResult:
         return [r for r in self.results if r is not None]
 
 
-def _ignore_sigint() -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+def _terminate_workers(ex: cf.ProcessPoolExecutor) -> None:
+    """End the own pool's worker processes now (a running cell is not waited for): SIGTERM, then join (as the
+    sweep does; its finished cells are already in the store)."""
+    procs = list((getattr(ex, "_processes", None) or {}).values())
+    for p in procs:
+        if p.is_alive():
+            p.terminate()
+    for p in procs:
+        p.join(timeout=5)
 
 
 def run(spec: AtlasSpec, *, store=None, workers: int = 1, executor: cf.Executor | None = None,
@@ -129,16 +136,18 @@ def run(spec: AtlasSpec, *, store=None, workers: int = 1, executor: cf.Executor 
     done = [0]
     if todo and executor is None and workers == 1:
         for cell in todo:
+            interrupt.check()
             res = run_cell(cell)
             done[0] += 1
             finish(res)
     elif todo:
         own = executor is None
-        ex = executor or cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                                                initializer=_ignore_sigint)
+        with interrupt.deferred():  # workers ignore SIGINT; SIGTERM from the parent ends them at once
+            ex = executor or cf.ProcessPoolExecutor(max_workers=workers, initializer=interrupt.worker_init,
+                                                    mp_context=multiprocessing.get_context("spawn"))
         kind = f"process pool ({workers} workers)" if own else type(ex).__name__
         order = sorted(todo, key=lambda c: -c.problem.n)  # largest first: better balance (results re-ordered)
-        futures = []
+        futures: list[cf.Future] = []
         try:
             futures = [ex.submit(run_cell, c) for c in order]
             for fut in cf.as_completed(futures):
@@ -146,12 +155,17 @@ def run(spec: AtlasSpec, *, store=None, workers: int = 1, executor: cf.Executor 
                 done[0] += 1
                 finish(res)
         except BaseException:
-            for f in futures:
-                f.cancel()
+            with interrupt.deferred(raise_on_exit=False):
+                if own:  # the pool marks its own pending futures broken (cancelling them here races with it)
+                    _terminate_workers(ex)
+                else:
+                    for f in futures:
+                        f.cancel()
             raise
         finally:
             if own:
-                ex.shutdown(wait=True, cancel_futures=True)
+                with interrupt.deferred(raise_on_exit=False):
+                    ex.shutdown(wait=True, cancel_futures=True)
     return AtlasResult(spec=spec, results=tuple(results), computed=done[0], from_store=from_store, executor=kind,
                        workers=1 if executor is None and workers == 1 else workers,
                        time_s=time.perf_counter() - t0)

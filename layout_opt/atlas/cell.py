@@ -7,7 +7,8 @@ same cell gives the same numbers inline, in a process pool or on a Dask worker. 
 * ``ub`` - the best value found (the index of its layout, evaluated by numpy), and that layout;
 * ``lb`` - a proven lower bound, and ``proof`` - how it was proven:
 
-  - ``closed form``: the trace bound of the mount and units (:meth:`DesignProblem.bound`);
+  - ``closed form``: :meth:`DesignProblem.bound` - the trace bound of the mount and units, or the mount's own
+    geometry bound where it is larger (the board: in-plane vs out-of-plane moment arms);
   - ``relaxation dual``: the branch and bound over the units per region of the board or the cylinder with
     the convex relaxation's dual points evaluated rigorously (:mod:`.bnb`, :mod:`.dual`);
   - ``piece floors``: the branch and bound over the problem's pieces (model-9 type patterns, cube face
@@ -36,7 +37,8 @@ import numpy as np
 
 __all__ = ["ATLAS_FORMAT", "CERTIFY_TOL", "SearchSettings", "AtlasCell", "CellResult", "run_cell", "cell_key"]
 
-ATLAS_FORMAT = 3  # part of every cache key: bump when a cell's computation changes its numbers
+ATLAS_FORMAT = 4  # part of every cache key: bump when a cell's computation changes its numbers
+# (4: the merged solver door - scaled feasibility rule with polish - and the mounts' own geometry bounds)
 CERTIFY_TOL = 1e-6
 PROOFS = ("closed form", "relaxation dual", "piece floors", "exhaustive", "2-design argument")
 
@@ -236,6 +238,7 @@ def _layout_facts(problem, layout) -> tuple[dict, float, float]:
 def run_cell(cell: AtlasCell) -> CellResult:
     """Compute one cell: incumbent, proven lower bound, certificate (see the module docstring)."""
     from ..geometry.faces import FacePattern
+    from ..terms import TERMS
     from .bnb import run_bnb
     from .dual import objective_columns
     from .exact import dual_model9_exact
@@ -325,8 +328,12 @@ def run_cell(cell: AtlasCell) -> CellResult:
                      "pruned": pieces_total, "open": 0}
             detail = "the incumbent reaches the closed form, which floors every leaf: all pruned"
         if not detail:
+            trace = p.value_of({k: t.bound(p.n, p.mount_radius / p.size, p.units) for k, t in TERMS.items()
+                                if t.bound is not None}) if obj is not None else cf
             detail = ("trace bound: GDOP^2 >= 9/N + 9/(rho^2 N) (triads: 27/(2 rho^2 N)), rho = bounding radius / a"
-                      + ("; attained" if best.value - cf <= CERTIFY_TOL else ""))
+                      if cf <= trace * (1 + 1e-12) else
+                      f"the mount's own geometry bound {cf:.9g} (above the trace bound {trace:.9g})")
+            detail += "; attained" if best.value - cf <= CERTIFY_TOL else ""
         inc = {"source": best.source, "piece": best.piece, "starts": best.starts, "reached": best.reached,
                "statuses": best.statuses, "degenerate": best.degenerate}
         layout, degenerate = best.layout, best.degenerate

@@ -59,10 +59,12 @@ def multistart(problem, *, solver: str, options: dict | None, starts: int, seed:
 
 
 def solve_piece(problem, piece, *, solver: str, options: dict | None, seeds, name: str) -> Incumbent:
-    """Local searches on one piece from seeded random starts (as one start of ``optimize`` does it)."""
+    """Local searches on one piece from seeded random starts, as one start of ``optimize`` solves a piece:
+    through the solver door (:meth:`~layout_opt.optimize.solvers.SolverInfo.solve`: clipped, polished,
+    status in the package's vocabulary) and its one scaled feasibility rule."""
     from ..optimize import check_options, get_solver
     from ..optimize.multistart import piece_point
-    from ..optimize.solvers import FEAS_TOL
+    from ..optimize.solvers import is_feasible
 
     opts = check_options(solver, options, n_constraints=problem.n_constraint_rows)
     info = get_solver(solver)
@@ -75,10 +77,11 @@ def solve_piece(problem, piece, *, solver: str, options: dict | None, seeds, nam
         x0 = piece.param.random(rng)
         lb, ub = piece.param.bounds()
         res = info.solve(compiled, x0, lb, ub, options=opts, seed=int(s))
-        pt = piece_point(problem, piece, np.clip(np.asarray(res.x), lb, ub))
-        status = res.status if pt["max_violation"] <= FEAS_TOL else "infeasible"
+        pt = piece_point(problem, piece, np.asarray(res.x))
+        feasible = is_feasible(compiled, pt["theta"])
+        status = res.status if feasible else "infeasible"
         statuses[status] = statuses.get(status, 0) + 1
-        v = pt["objective"] if pt["max_violation"] <= FEAS_TOL and math.isfinite(pt["objective"]) else math.inf
+        v = pt["objective"] if feasible and math.isfinite(pt["objective"]) else math.inf
         vals.append(v)
         if best is None or v < best[0]:
             best = (v, pt["layout"])

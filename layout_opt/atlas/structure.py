@@ -80,76 +80,103 @@ def model9_single_groups(model: str = "9") -> tuple[TrigGroup, ...]:
 
 
 def count_search(problem) -> CountSearch | None:
-    """The :class:`~.bnb.CountSearch` of a problem, or None when it has no group structure here."""
-    from ..geometry.registry import Cube, Cylinder, Plane, Sphere
+    """The :class:`~.bnb.CountSearch` of a problem, or None when it has no group structure here.
 
+    The mount's registry class (``problem.mounting``, :mod:`layout_opt.geometry.registry`) selects its
+    builder in :func:`_builders`, by exact class: a variant of a mount (a subclass, e.g. the sphere with a
+    symmetry constraint) has pieces of its own and gets no count search unless it registers one.
+    """
     obj = objective_name(problem)
     if obj is None or problem.symmetry is not None or problem.min_separation or problem.keep_out:
         return None
-    mount = problem.mounting
-    cols = objective_columns(obj)
-    floor = problem._bound_traces()
-    m = problem.compiled_model
-    k = problem.n_units
-    if type(mount) is Sphere and problem.model == "9" and problem.units == "single":
-        from ..geometry.model9 import model9_single_patterns, types_of_counts
-        from ..geometry.registry import _types_label
+    build = _builders().get(type(problem.mounting))
+    if build is None:
+        return None
+    return build(problem, problem.mounting, objective_columns(obj), problem._bound_traces(), problem.compiled_model,
+                 problem.n_units)
 
-        pats = model9_single_patterns(problem.n)
-        return CountSearch(model9_single_groups(m), np.array(pats, dtype=int), cols, k, floor,
-                           "model-9 type-count pattern",
-                           leaf_labels=lambda i: _types_label(types_of_counts(pats[i])), pieces=True)
-    if isinstance(mount, Cube) and problem.max_per_face is None:
-        groups = []
-        for f in range(6):
-            axis, sign = f // 2, (1.0 if f % 2 == 0 else -1.0)
-            i, j = _PLANE[axis]
-            kind = _unit_kind(problem, _EYE[:, [i, j]])
-            if kind is None:
-                return None
-            verts = []
-            for si, sj in itertools.product((1.0, -1.0), repeat=2):
-                v = np.zeros(3)
-                v[axis], v[i], v[j] = sign, si, sj
-                verts.append(v)
-            groups.append(VertexGroup.of_points(f"face {'+-'[f % 2]}{'xyz'[axis]}", verts, m, basis=kind[0],
-                                                rigid=kind[1]))
-        pats = cube_face_patterns(k)
-        names = ("+x", "-x", "+y", "-y", "+z", "-z")
-        return CountSearch(tuple(groups), np.array(pats, dtype=int), cols, k, floor, "cube face-count pattern",
-                           leaf_labels=lambda i: "cube faces " + " ".join(
-                               f"{names[f]}:{c}" for f, c in enumerate(pats[i]) if c), pieces=True)
-    if isinstance(mount, Plane):
-        beta = problem.half_width / problem.size
-        kind = _unit_kind(problem, _EYE[:, [0, 1]])
+
+def _builders() -> dict:
+    """Mount registry class -> builder(problem, mount, columns, floor, model, units) of its count search."""
+    from ..geometry.registry import Cube, Cylinder, Plane, Sphere
+
+    return {Sphere: _sphere_search, Cube: _cube_search, Plane: _board_search, Cylinder: _cylinder_search}
+
+
+def _sphere_search(problem, mount, cols, floor, m, k):
+    """Single units under model 9: the type-count patterns (the problem's own pieces)."""
+    if problem.model != "9" or problem.units != "single":
+        return None
+    from ..geometry.model9 import model9_single_patterns, types_of_counts
+    from ..geometry.registry import _types_label
+
+    pats = model9_single_patterns(problem.n)
+    return CountSearch(model9_single_groups(m), np.array(pats, dtype=int), cols, k, floor,
+                       "model-9 type-count pattern",
+                       leaf_labels=lambda i: _types_label(types_of_counts(pats[i])), pieces=True)
+
+
+def _cube_search(problem, mount, cols, floor, m, k):
+    """The six faces as corner polytopes; leaves: the face-count patterns (the problem's own pieces)."""
+    if problem.max_per_face is not None:
+        return None
+    groups = []
+    for f in range(6):
+        axis, sign = f // 2, (1.0 if f % 2 == 0 else -1.0)
+        i, j = _PLANE[axis]
+        kind = _unit_kind(problem, _EYE[:, [i, j]])
         if kind is None:
             return None
-        groups = []
-        signs = ((1, 1), (-1, 1), (-1, -1), (1, -1))
-        for sx, sy in signs:
-            verts = [np.array([sx * i, sy * beta * j, 0.0]) for i in (0, 1) for j in (0, 1)]
-            groups.append(VertexGroup.of_points(f"quadrant x{'+-'[sx < 0]} y{'+-'[sy < 0]}", verts, m,
-                                                basis=kind[0], rigid=kind[1]))
-        # quadrant permutations of the reflections (order of `signs`): x -> -x, y -> -y, both; x <-> y if a = b
-        perms = [(0, 1, 2, 3), (1, 0, 3, 2), (3, 2, 1, 0), (2, 3, 0, 1)]
-        if abs(beta - 1) < 1e-12:
-            perms += [(0, 3, 2, 1), (2, 1, 0, 3), (1, 2, 3, 0), (3, 0, 1, 2)]
-        leaves = _canonical_compositions(k, 4, perms)
-        return CountSearch(tuple(groups), leaves, cols, k, floor, "units per board quadrant",
-                           leaf_labels=lambda i: "quadrants " + "/".join(str(int(v)) for v in leaves[i]))
-    if isinstance(mount, Cylinder):
-        kind = _unit_kind(problem, None)
-        if kind is None:
-            return None
-        hz = 0.5 * problem.height / problem.size
-        groups = []
-        for label, zs in (("z >= 0", (0.0, hz)), ("z <= 0", (0.0, -hz))):
-            circles = [((0.0, 0.0, z), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.0, 2 * math.pi) for z in zs]
-            groups.append(CircleGroup.of_circles(f"half {label}", circles, m, basis=kind[0], rigid=kind[1]))
-        leaves = _canonical_compositions(k, 2, [(0, 1), (1, 0)])
-        return CountSearch(tuple(groups), leaves, cols, k, floor, "units per cylinder half",
-                           leaf_labels=lambda i: "halves " + "/".join(str(int(v)) for v in leaves[i]))
-    return None
+        verts = []
+        for si, sj in itertools.product((1.0, -1.0), repeat=2):
+            v = np.zeros(3)
+            v[axis], v[i], v[j] = sign, si, sj
+            verts.append(v)
+        groups.append(VertexGroup.of_points(f"face {'+-'[f % 2]}{'xyz'[axis]}", verts, m, basis=kind[0],
+                                            rigid=kind[1]))
+    pats = cube_face_patterns(k)
+    names = ("+x", "-x", "+y", "-y", "+z", "-z")
+    return CountSearch(tuple(groups), np.array(pats, dtype=int), cols, k, floor, "cube face-count pattern",
+                       leaf_labels=lambda i: "cube faces " + " ".join(
+                           f"{names[f]}:{c}" for f, c in enumerate(pats[i]) if c), pieces=True)
+
+
+def _board_search(problem, mount, cols, floor, m, k):
+    """The plain rectangle |x| <= a, |y| <= b (no ``board:`` features): units per closed quadrant."""
+    if mount.board is not None:
+        return None  # outlines, keep-outs and discrete parts: the board's own pieces and bounds
+    beta = problem.half_width / problem.size
+    kind = _unit_kind(problem, _EYE[:, [0, 1]])
+    if kind is None:
+        return None
+    groups = []
+    signs = ((1, 1), (-1, 1), (-1, -1), (1, -1))
+    for sx, sy in signs:
+        verts = [np.array([sx * i, sy * beta * j, 0.0]) for i in (0, 1) for j in (0, 1)]
+        groups.append(VertexGroup.of_points(f"quadrant x{'+-'[sx < 0]} y{'+-'[sy < 0]}", verts, m,
+                                            basis=kind[0], rigid=kind[1]))
+    # quadrant permutations of the reflections (order of `signs`): x -> -x, y -> -y, both; x <-> y if a = b
+    perms = [(0, 1, 2, 3), (1, 0, 3, 2), (3, 2, 1, 0), (2, 3, 0, 1)]
+    if abs(beta - 1) < 1e-12:
+        perms += [(0, 3, 2, 1), (2, 1, 0, 3), (1, 2, 3, 0), (3, 0, 1, 2)]
+    leaves = _canonical_compositions(k, 4, perms)
+    return CountSearch(tuple(groups), leaves, cols, k, floor, "units per board quadrant",
+                       leaf_labels=lambda i: "quadrants " + "/".join(str(int(v)) for v in leaves[i]))
+
+
+def _cylinder_search(problem, mount, cols, floor, m, k):
+    """The lateral surface: units per closed half z >= 0, z <= 0 (each its two bounding circles)."""
+    kind = _unit_kind(problem, None)
+    if kind is None:
+        return None
+    hz = 0.5 * problem.height / problem.size
+    groups = []
+    for label, zs in (("z >= 0", (0.0, hz)), ("z <= 0", (0.0, -hz))):
+        circles = [((0.0, 0.0, z), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.0, 2 * math.pi) for z in zs]
+        groups.append(CircleGroup.of_circles(f"half {label}", circles, m, basis=kind[0], rigid=kind[1]))
+    leaves = _canonical_compositions(k, 2, [(0, 1), (1, 0)])
+    return CountSearch(tuple(groups), leaves, cols, k, floor, "units per cylinder half",
+                       leaf_labels=lambda i: "halves " + "/".join(str(int(v)) for v in leaves[i]))
 
 
 def _canonical_compositions(total: int, parts: int, perms) -> np.ndarray:

@@ -5,7 +5,13 @@ Each subcommand is a module of this package exposing ``HELP`` (one line), ``conf
 module plus one line here.
 
 Exit codes: 0 success, 1 the run finished but reports a failure (e.g. a check that did not pass),
-2 bad input (one line on stderr: file, key path, what was expected), 130 interrupted.
+2 bad input (one line on stderr: file, key path, what was expected), 130 interrupted by SIGINT (Ctrl-C),
+143 stopped by SIGTERM.
+
+Signals: for the whole run SIGINT and SIGTERM are handled by :mod:`layout_opt.optimize.interrupt`: the
+first one stops every path within about a second (the running solver at its next iteration, multi-start
+loops between starts, worker pools terminated); a command that keeps partial results writes them and
+returns 130, which becomes 143 for SIGTERM.
 """
 
 from __future__ import annotations
@@ -13,6 +19,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
 import traceback
 from collections.abc import Sequence
@@ -34,6 +41,8 @@ COMMANDS: dict[str, str] = {
     "verify": "layout_opt.cli.verify",
     "bench": "layout_opt.cli.bench",
     "crb": "layout_opt.cli.crb",
+    "export": "layout_opt.cli.export",
+    "crb-study": "layout_opt.cli.crb_study",
     "atlas": "layout_opt.cli.atlas",
 }
 
@@ -45,19 +54,26 @@ class _Parser(argparse.ArgumentParser):
         raise InputError(f"{message} (see '{self.prog} --help')")
 
 
-def _available() -> dict[str, object]:
-    mods = {}
-    for name, path in COMMANDS.items():
-        try:
-            mods[name] = importlib.import_module(path)
-        except ModuleNotFoundError as exc:
-            if exc.name == path:  # the subcommand is not part of this version
-                continue
-            raise
-    return mods
+def _help_of(path: str) -> str | None:
+    """The module's ``HELP`` string read from its source (no import: ``layout-opt --help`` stays light);
+    None when the module is not part of this version."""
+    import ast
+    import importlib.util
+
+    spec = importlib.util.find_spec(path)
+    if spec is None or not spec.origin:
+        return None
+    with open(spec.origin, encoding="utf-8") as fh:
+        tree = ast.parse(fh.read())
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "HELP" for t in node.targets):
+            return str(ast.literal_eval(node.value))
+    return ""
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser; only ``command``'s module is imported (the others are listed with their HELP, read
+    from their source), so start-up costs what the chosen command needs and ``--help`` almost nothing."""
     from .. import __version__
 
     parser = _Parser(
@@ -66,17 +82,37 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"layout-opt {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name, mod in _available().items():
-        p = sub.add_parser(name, help=mod.HELP, description=mod.HELP)
-        mod.configure(p)
-        p.set_defaults(_run=mod.run)
+    for name, path in COMMANDS.items():
+        if name == command:
+            mod = importlib.import_module(path)
+            p = sub.add_parser(name, help=mod.HELP, description=mod.HELP)
+            mod.configure(p)
+            p.set_defaults(_run=mod.run)
+            continue
+        text = _help_of(path)
+        if text is not None:
+            sub.add_parser(name, help=text, description=text)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit code (never raises for user errors)."""
+    """Run the CLI; returns the exit code (never raises for user errors, nor for SIGINT / SIGTERM)."""
+    from ..optimize import interrupt
+
+    with interrupt.handlers():
+        code = _main(argv)
+        if code == 130:  # a command that wrote its partial result after an interrupt
+            code = interrupt.exit_code(130)
+    return code
+
+
+def _main(argv: Sequence[str] | None) -> int:
+    from ..optimize import interrupt
+
     try:
-        parser = build_parser()
+        argv = list(sys.argv[1:] if argv is None else argv)
+        command = next((a for a in argv if not a.startswith("-")), None)
+        parser = build_parser(command if command in COMMANDS else None)
         args = parser.parse_args(argv)
         if not getattr(args, "_run", None):
             parser.print_help()
@@ -86,8 +122,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"layout-opt: error: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("layout-opt: interrupted", file=sys.stderr)
-        return 130
+        sig = interrupt.requested()
+        print("layout-opt: interrupted" + (" (SIGTERM)" if sig == signal.SIGTERM else ""), file=sys.stderr)
+        return interrupt.exit_code(130)
     except BrokenPipeError:  # e.g. `layout-opt evaluate x.yaml | head`
         try:
             sys.stdout = open(os.devnull, "w")  # noqa: SIM115
