@@ -100,6 +100,12 @@ def test_core_imports_nothing_downstream():
     assert not bad, "core rooms import downstream rooms: " + "; ".join(f"{f}: {a} -> {b}" for a, b, f in bad)
 
 
+def test_the_atlas_imports_neither_the_shell_nor_files_nor_figures():
+    """ARCHITECTURE.md: the atlas room reads no configuration, draws nothing and knows no command."""
+    bad = sorted((b, f) for b, f in import_edges().get("atlas", ()) if b in {"cli", "plots", "config"})
+    assert not bad, "atlas imports: " + "; ".join(f"{f}: -> {b}" for b, f in bad)
+
+
 def test_no_package_level_import_cycle():
     cycles = room_cycles(import_edges())
     assert not cycles, f"import cycles between rooms: {cycles}"

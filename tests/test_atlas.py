@@ -125,6 +125,43 @@ def test_dual_bound_holds_for_random_layouts_and_counts():
         max_count_sum(np.ones(2), np.array([2, 2]), np.array([3, 3]), 3)
 
 
+def _stack_problem(n, units="single", axes="free"):
+    p, _ = problem_from_mapping({"name": f"s{n}", "n": n, "size": 0.03, "mount": "stack", "spacing": 0.02,
+                                 "board": {"outline": {"rectangle": {"center": [0, 0], "size": [0.06, 0.04]}}},
+                                 "units": units, "axes": axes, "model": "6"})
+    return p
+
+
+def test_the_stack_search_bounds_random_stack_layouts():
+    """Units per board face of the two-board stack: the root's dual bound holds for random layouts on the boards
+    (and lies above the stack's closed form); an outline without the mirror gets no z -> -z reduction."""
+    from layout_opt.atlas.structure import _mirror_symmetric
+
+    rng = np.random.default_rng(4)
+    p = _stack_problem(8)
+    search = count_search(p)
+    assert search.what == "units per board face" and [list(v) for v in search.leaves] == [[4, 4], [5, 3], [6, 2],
+                                                                                           [7, 1], [8, 0]]
+    rel = Relaxation(search.groups, search.columns, 8)
+    pt = rel.solve(np.zeros(2), np.full(2, 8))
+    db = dual_bound(pt.z, search.groups, GDOP, lower=np.zeros(2), upper=np.full(2, 8), total=8)
+    assert db.index > p.bound() * 1.01
+    beta, hz = 2 / 3, 1 / 3  # |y| <= 20 mm, z = +-10 mm, lengths / a = 30 mm
+    for _ in range(200):
+        pos = np.column_stack([rng.uniform(-1, 1, 8), rng.uniform(-beta, beta, 8), rng.choice([-hz, hz], 8)])
+        ax = rng.normal(size=(8, 3))
+        lay = Layout(name="r", size=1.0, positions=pos, axes=ax / np.linalg.norm(ax, axis=1, keepdims=True))
+        assert db.index <= evaluate_model(lay, "6").indices.gdop
+    assert _mirror_symmetric(np.array([[1, 0.5], [-1, 0.5], [-1, -0.5], [1, -0.5]]))
+    assert not _mirror_symmetric(np.array([[1, 0.5], [-1, 0.7], [-1, -0.5], [1, -0.5]]))
+    # discrete parts on the boards: no count search here (the board's own pieces and bounds)
+    q, _ = problem_from_mapping({"name": "q", "n": 6, "size": 0.03, "mount": "stack", "spacing": 0.02,
+                                 "board": {"outline": {"rectangle": {"center": [0, 0], "size": [0.06, 0.04]}},
+                                           "part_axes": [[[1, 0, 0]], [[0, 0, 1]]], "orientations": [0, 90]},
+                                 "units": "single", "axes": "free", "model": "6"})
+    assert count_search(q) is None
+
+
 def test_exact_dual_model9_matches_the_optimizer_and_single_types_are_not_angle_free():
     from layout_opt.optimize import optimize
 

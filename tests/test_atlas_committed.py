@@ -119,3 +119,25 @@ def test_the_write_ups_statements_hold_in_the_data(atlas):
     for label in ("board-free-m6", "board-triad-m6", "cylinder-aspect1-m6", "cylinder-aspect2-m6"):
         for r in fam(label).values():  # their proven bound is above the closed form everywhere
             assert r.lb > r.closed_form * 1.001 and r.proof == "relaxation dual"
+
+
+#: committed cells recomputed by the slow test: one per kind of proof, the model-9 N = 10 cell of the issue
+RECOMPUTED = (("dual-tangent-m9", 10), ("dual-tangent-m6", 6), ("sphere-free-m6", 7), ("board-free-m6", 7),
+              ("cylinder-aspect2-m6", 9), ("model9-valid", 10))
+
+
+@pytest.mark.slow
+def test_committed_cells_equal_a_recomputation_on_this_code(atlas):
+    """A few committed cells computed again from the atlas file (no cache): every field but the time agrees."""
+    from layout_opt.atlas import run_cell
+
+    cells = {(c.family, c.n): c for c in atlas.spec.cells}
+    committed = {(r.family, r.n): r for r in atlas.rows()}
+    proofs = set()
+    for key in RECOMPUTED:
+        fresh = run_cell(cells[key]).to_dict()
+        old = committed[key].to_dict()
+        fresh.pop("time_s"), old.pop("time_s")
+        assert fresh == old, key
+        proofs.add(fresh["proof"])
+    assert len(proofs) >= 4  # the recomputed cells cover most kinds of proof

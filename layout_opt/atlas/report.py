@@ -181,7 +181,8 @@ def table_md(result, *, timings: bool = False) -> str:
         out += [f"| {f} | {n} | {why} |" for f, n, why in result.spec.skipped]
         out.append("")
     out += ["UB: the best layout's value (its effective index, evaluated by numpy); LB: a proven lower bound; "
-            "certified: UB - LB <= 1e-6. Proofs: closed form (trace bound of the mount), relaxation dual "
+            "certified: UB - LB <= 1e-6. Proofs: closed form (the trace bound of the mount, or its own geometry "
+            "bound where larger), relaxation dual "
             "(branch and bound over units per region with rigorously evaluated dual points of the convex "
             "relaxation), piece floors (branch and bound over the problem's pieces, floored by the closed "
             "form and dual cuts), exhaustive (every piece evaluated exactly); (strict): the closed form is "

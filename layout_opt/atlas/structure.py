@@ -98,9 +98,10 @@ def count_search(problem) -> CountSearch | None:
 
 def _builders() -> dict:
     """Mount registry class -> builder(problem, mount, columns, floor, model, units) of its count search."""
-    from ..geometry.registry import Cube, Cylinder, Plane, Sphere
+    from ..geometry.registry import Cube, Cylinder, Plane, Sphere, Stack
 
-    return {Sphere: _sphere_search, Cube: _cube_search, Plane: _board_search, Cylinder: _cylinder_search}
+    return {Sphere: _sphere_search, Cube: _cube_search, Plane: _board_search, Cylinder: _cylinder_search,
+            Stack: _stack_search}
 
 
 def _sphere_search(problem, mount, cols, floor, m, k):
@@ -162,6 +163,38 @@ def _board_search(problem, mount, cols, floor, m, k):
     leaves = _canonical_compositions(k, 4, perms)
     return CountSearch(tuple(groups), leaves, cols, k, floor, "units per board quadrant",
                        leaf_labels=lambda i: "quadrants " + "/".join(str(int(v)) for v in leaves[i]))
+
+
+def _stack_search(problem, mount, cols, floor, m, k):
+    """The two-board stack with continuous axes: units per board face (level), each the polytope of the
+    outline's convex hull at its height (a keep-out or a footprint only shrinks the set: the bound still holds);
+    leaves up to the mirror z -> -z when it maps the levels onto each other."""
+    brd = mount.features()
+    if brd is None or brd.part_axes is not None:
+        return None  # discrete parts: the board's own pieces and bounds
+    kind = _unit_kind(problem, _EYE[:, [0, 1]])
+    if kind is None:
+        return None
+    hull = np.asarray(brd.outline.convex_hull().array, dtype=float) / problem.size
+    levels = mount.board_levels()
+    groups = tuple(VertexGroup.of_points(f"level {lv.name}", [np.array([x, y, lv.z / problem.size]) for x, y in hull],
+                                         m, basis=kind[0], rigid=kind[1]) for lv in levels)
+    zs = sorted(lv.z for lv in levels)
+    perms = [tuple(range(len(levels)))]
+    if len(levels) == 2 and abs(zs[0] + zs[1]) <= 1e-12 * problem.size and _mirror_symmetric(hull):
+        perms.append((1, 0))
+    leaves = _canonical_compositions(k, len(levels), perms)
+    names = [lv.name for lv in levels]
+    return CountSearch(groups, leaves, cols, k, floor, "units per board face",
+                       leaf_labels=lambda i: "faces " + " ".join(f"{nm}:{int(c)}" for nm, c in zip(names, leaves[i],
+                                                                                                       strict=True)))
+
+
+def _mirror_symmetric(points: np.ndarray) -> bool:
+    """Whether the polygon's vertex set is mapped onto itself by (x, y) -> (x, -y) - with the swap of the two
+    levels this is the rotation by 180 degrees about the x axis, a symmetry of every unit kind here."""
+    a = {(round(float(x), 12), round(float(y), 12)) for x, y in points}
+    return a == {(x, -y) for x, y in a}
 
 
 def _cylinder_search(problem, mount, cols, floor, m, k):

@@ -3,9 +3,11 @@
 # results/atlas`; write-up in results/atlas/README.md, rendered from README.template.md). The sphere and the
 # cube have the design card's size a = 35 mm (the sweep's cells are compared), the board is the 80 x 50 mm board
 # of problems/board-triaxial-12.yaml, the cylinders have radius 35 mm and height 2R (aspect h / (2R) = 1) or
-# 4R (aspect 2). Every random start is seeded from `seed` (recorded per cell).
+# 4R (aspect 2), the two-board stack is that of problems/board-stack-triaxial-8.yaml without its holes and parts
+# (two 60 x 40 mm boards, mid-planes 20 mm apart, a = 30 mm). Every random start is seeded from `seed` (recorded
+# per cell).
 name: atlas
-description: "best layouts with proven lower bounds, N = 6..24: sphere, cube, board, cylinder; single, dual and triaxial units; models 6, 9, 11, 12"
+description: "best layouts with proven lower bounds, N = 6..24: sphere, cube, board, two-board stack, cylinder; single, dual and triaxial units; models 6, 9, 11, 12"
 base: {size: 0.035, objective: gdop}
 search: {solver: ipopt, starts: 4, seed: 0, extra_starts: 8, explore: 0, explore_starts: 2, relax: 200}
 families:
@@ -59,6 +61,13 @@ families:
     n: {from: 6, to: 24}
   - label: board-triad-m6
     set: {mount: plane, size: 0.04, half_width: 0.025, units: triaxial, axes: aligned, model: "6"}
+    n: {from: 9, to: 24, step: 3}
+    note: "N = 6 (two triads) is left out: two points cannot resolve the angular acceleration about the line through them"
+  - label: stack-free-m6
+    set: {mount: stack, size: 0.03, spacing: 0.02, board: {outline: {rectangle: {center: [0, 0], size: [0.06, 0.04]}}}, units: single, axes: free, model: "6"}
+    n: {from: 6, to: 24}
+  - label: stack-triad-m6
+    set: {mount: stack, size: 0.03, spacing: 0.02, board: {outline: {rectangle: {center: [0, 0], size: [0.06, 0.04]}}}, units: triaxial, axes: aligned, model: "6"}
     n: {from: 9, to: 24, step: 3}
     note: "N = 6 (two triads) is left out: two points cannot resolve the angular acceleration about the line through them"
 readme: README.template.md
