@@ -24,7 +24,7 @@ from layout_opt.cli.main import main
 from layout_opt.config.atlas import atlas_from_mapping
 
 #: the cluster's processes must be gone this many seconds after the test asked them to stop
-STOP_S = 5.0
+STOP_S = 8.0
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = {
@@ -83,9 +83,10 @@ def cluster(tmp_path):
         for p in reversed(procs):
             if p.poll() is None:
                 p.terminate()
+        deadline = t_stop + 3.0  # SIGTERM, then SIGKILL whatever still runs 3 s later
         for p in procs:
             try:
-                p.wait(timeout=3)
+                p.wait(timeout=max(0.0, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()

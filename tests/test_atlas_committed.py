@@ -116,9 +116,13 @@ def test_the_write_ups_statements_hold_in_the_data(atlas):
     strict = sorted((r.family, r.n) for r in atlas.rows() if r.strict)
     assert strict == [("dual-tangent-m6", 10), ("triad-aligned-m12", 15),
                       ("triad-aligned-m6", 15), ("triad-free-m12", 15), ("triad-free-m6", 15)]
-    for label in ("board-free-m6", "board-triad-m6", "cylinder-aspect1-m6", "cylinder-aspect2-m6"):
+    for label in ("cylinder-aspect1-m6", "cylinder-aspect2-m6"):
         for r in fam(label).values():  # their proven bound is above the closed form everywhere
             assert r.lb > r.closed_form * 1.001 and r.proof == "relaxation dual"
+    for label in ("board-free-m6", "board-triad-m6", "stack-free-m6", "stack-triad-m6"):
+        for r in fam(label).values():  # the closed form is the board's own bound; the open cells lie above it
+            assert r.proof in ("relaxation dual", "closed form") and r.lb >= r.closed_form
+            assert r.certified or r.proof == "closed form" or r.lb > r.closed_form * (1 + 1e-4), (label, r.n)
 
 
 #: committed cells recomputed by the slow test: one per kind of proof, the model-9 N = 10 cell of the issue

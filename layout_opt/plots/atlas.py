@@ -81,7 +81,7 @@ def family_figure(family: str, rows: list[dict]) -> Figure:
                          ha="center", fontsize=6.5)
     ax3.set_yscale("log")
     hi = float(np.nanmax(shown)) if np.any(np.isfinite(shown)) else 1.0
-    ax3.set_ylim(GAP_FLOOR_PERCENT / 3, max(hi * 8, 10 * GAP_FLOOR_PERCENT))
+    ax3.set_ylim(GAP_FLOOR_PERCENT / 3, max(hi * 8, 1.0))  # at least up to 1 %: families compare by eye
     ax3.set_ylabel("remaining gap\nUB - LB [% of LB]")
     ax3.set_xlabel("N (single-axis accelerometers)")
     ax3.set_xticks(n)

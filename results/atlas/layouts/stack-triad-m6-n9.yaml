@@ -1,0 +1,25 @@
+name: atlas-stack-triad-m6-n9
+description: best of 4 starts of layout-opt optimize (ipopt, seed 0)
+source: layout-opt optimize, problem atlas-stack-triad-m6-n9
+status: optimised
+size: 0.03
+units:
+- [A1, A2, A3]
+- [A4, A5, A6]
+- [A7, A8, A9]
+meta:
+  board:
+    units:
+    - level: lower top
+    - level: lower top
+    - level: upper top
+accelerometers:
+- {name: A1, position: [0.03, 0.02, -0.01], axis: [1.0, 0.0, 0.0]}
+- {name: A2, position: [0.03, 0.02, -0.01], axis: [0.0, 1.0, 0.0]}
+- {name: A3, position: [0.03, 0.02, -0.01], axis: [0.0, 0.0, 1.0]}
+- {name: A4, position: [-0.03, 0.02, -0.01], axis: [1.0, 0.0, 0.0]}
+- {name: A5, position: [-0.03, 0.02, -0.01], axis: [0.0, 1.0, 0.0]}
+- {name: A6, position: [-0.03, 0.02, -0.01], axis: [0.0, 0.0, 1.0]}
+- {name: A7, position: [-2.34125582159707e-18, -0.02, 0.01], axis: [1.0, 0.0, 0.0]}
+- {name: A8, position: [-2.34125582159707e-18, -0.02, 0.01], axis: [0.0, 1.0, 0.0]}
+- {name: A9, position: [-2.34125582159707e-18, -0.02, 0.01], axis: [0.0, 0.0, 1.0]}
