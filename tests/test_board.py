@@ -351,11 +351,12 @@ def test_worked_example_regenerates_its_committed_result(tmp_path, capsys):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["board-triaxial-8", "board-triaxial-32", "board-stack-triaxial-8"])
 def test_triad_boards_regenerate_and_verify_stationary(name, tmp_path, capsys):
-    """The 8- and 32-chip boards and the stack, with the solver their files name (see their comments on IPOPT)."""
+    """The 8- and 32-chip boards and the stack, with the default solver (auto -> ipopt: constraint rows)."""
     path = ROOT / "problems" / f"{name}.yaml"
     out = tmp_path / name
     assert main(["optimize", str(path), "--out", str(out), "--quiet"]) == 0
     res = json.loads((out / "result.json").read_text())
+    assert res["solver"]["requested"] == "auto" and res["solver"]["name"] == "ipopt"
     committed = json.loads((ROOT / "results" / name / "result.json").read_text())
     assert res["best"]["objective"] == pytest.approx(committed["best"]["objective"], rel=1e-6)
     np.testing.assert_allclose(load_layout(out / "layout.yaml").positions,
@@ -422,6 +423,37 @@ def test_top_view_data_of_the_committed_example():
     for i, r in enumerate(boxes):  # labels collide with no other label and no footprint
         for s in boxes[i + 1:] + rects:
             assert not (r[0] < s[1] - 1e-12 and s[0] < r[1] - 1e-12 and r[2] < s[3] - 1e-12 and s[2] < r[3] - 1e-12)
+
+
+@pytest.mark.parametrize("name", ["board-triaxial-8", "board-stack-triaxial-8"])
+def test_board_faces_of_the_mount_drawing(name):
+    """The board view's data comes from the mount: one BoardFace per level, each part on the face of its level at
+    its position (face coordinates: (x, y) from above, (x, -y) seen from below), footprints turned by the part's
+    orientation, the keep-outs of that face; without a layout the same faces without chips."""
+    prob, _ = load_problem(ROOT / "problems" / f"{name}.yaml")
+    lay = load_layout(ROOT / "results" / name / "layout.yaml")
+    mount = prob.mounting
+    drawing = mount.drawing(lay, prob.units)
+    assert drawing.view == "board" and mount.drawing(lay).faces[0].chips  # units read from the layout too
+    levels = mount.board_levels()
+    assert len(drawing.faces) == len(levels)
+    assert sorted(i for f in drawing.faces for c in f.chips for i in c.sensors) == list(range(lay.n))
+    for face, lv in zip(drawing.faces, levels, strict=True):
+        assert face.origin[2] == pytest.approx(lv.z) and face.board == lv.board
+        below = lv.face == "bottom"
+        assert np.allclose(np.cross(face.e1, face.e2), [0, 0, -1.0 if below else 1.0])  # seen from outside
+        assert ("seen from below (mirrored" in face.name) == below
+        assert len(face.features) == sum(1 for ko in prob.board.keep_outs if lv.face in ko.faces)
+        for chip in face.chips:
+            p = lay.positions[list(chip.sensors)]
+            assert np.allclose(p[:, 2], lv.z)
+            assert np.allclose(chip.centre, face.coordinates(p[:1])[0])
+            hx, hy = prob.board.footprint[0] / 2, prob.board.footprint[1] / 2
+            assert np.allclose(np.sort(np.abs(chip.outline - chip.centre), axis=0), [[hx, hy]] * 4)
+    if mount.stack_spacing() is not None:
+        assert f"s = {mount.spacing * 1e3:g} mm" in drawing.caption
+        assert {f.board for f in drawing.faces} == {0, 1}
+    assert all(not f.chips for f in mount.drawing().faces)
 
 
 # -- the stack ---------------------------------------------------------------------------------------------

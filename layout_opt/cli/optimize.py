@@ -1,4 +1,12 @@
-"""``layout-opt optimize PROBLEM.yaml``: multi-start design optimisation, results written atomically."""
+"""``layout-opt optimize PROBLEM.yaml``: multi-start design optimisation, results written atomically.
+
+When the objective or a constraint holds a worst case over the directions of omega (a registry term with
+``worst_over_directions``: ``crb_worst``, ``crb_f_alpha_worst``), the best start is then refined by the
+exchange loop (:func:`layout_opt.optimize.worst_case.refine_worst_case`, the ``crb:`` section's
+``exchange_tol`` / ``exchange_rounds``) and re-checked over another direction grid
+(:func:`~layout_opt.optimize.worst_case.recheck`); result.json's ``worst_case`` object records the true
+worst case, the re-check and every round.
+"""
 
 from __future__ import annotations
 
@@ -12,9 +20,12 @@ from ..config.common import check_workers
 from ..config.layout_file import load_layout
 from ..config.problem import load_problem_file
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path, write_layout
-from ..optimize import optimize, stationarity
+from ..export import EXPORT_FILES
+from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path
+from ..optimize import FEAS_TOL, optimize, stationarity
 from ..optimize.serialize import result_dict, stationarity_dict
+from ..optimize.worst_case import needs_exchange
+from .export import write_layout_and_exports
 from .progress import Progress
 
 HELP = "optimise a layout for a problem YAML (multi-start, exact derivatives) and certify it"
@@ -32,7 +43,9 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, metavar="W",
                    help="worker processes (overrides the file); at most the CPU cores unless --force-workers")
     p.add_argument("--force-workers", action="store_true", help="allow more workers than CPU cores")
-    p.add_argument("--solver", metavar="NAME", help="solver (overrides the file), e.g. ipopt, nlopt:LD_SLSQP")
+    p.add_argument("--solver", metavar="NAME",
+                   help="solver (overrides the file): auto (the default: nlopt:LD_LBFGS without constraint rows, "
+                        "ipopt with them), or a solver's name, e.g. ipopt, nlopt:LD_SLSQP")
     p.add_argument("--reference", action="append", default=[], metavar="LAYOUT",
                    help="also evaluate this layout file as a start point (stationarity); repeatable")
     p.add_argument("--json", action="store_true", help="print result.json on stdout")
@@ -96,9 +109,19 @@ def run(args: argparse.Namespace) -> int:
                           progress=bar)
     finally:
         bar.close()
+    worst = None
+    if needs_exchange(problem) and result.best is not None and not problem.mounting.enumerated:
+        if result.partial:
+            result = dataclasses.replace(result, notes=(*result.notes, (
+                "interrupted before the exchange loop: the best start is not refined; its value is a true worst "
+                "case but possibly not the minimax of its basin")))
+        else:
+            result, worst = _exchange(problem, result, name, options, seed, quiet=args.quiet)
     if result.best_layout is not None:  # the layout file records the model it was designed for
         result = dataclasses.replace(result, best_layout=result.best_layout.with_meta(design_model=problem.model))
     data = result_dict(result, references=references)
+    if worst is not None:
+        data["worst_case"] = worst
     written = partial_path(out) if result.partial else out  # a partial result never replaces a complete one
     _write(written, result, data, force=args.force)
     if args.json:
@@ -112,6 +135,26 @@ def run(args: argparse.Namespace) -> int:
     return 0 if result.best is not None else 1
 
 
+def _exchange(problem, result, solver: str, options: dict, seed: int, *, quiet: bool):
+    """The exchange loop from the multi-start's best start, then the re-check: (refined result, report).
+
+    An interrupt during the loop keeps the multi-start's result, marked partial (not refined)."""
+    from ..optimize.worst_case import refine_worst_case, refined_result
+
+    spec = problem.crb_spec
+    if not quiet:
+        print(f"optimize: exchange loop on the best start (worst case over directions, tol {spec.exchange_tol:g}, "
+              f"at most {spec.exchange_rounds} re-optimisations) ...", file=sys.stderr, flush=True)
+    try:
+        ex = refine_worst_case(problem, result, solver=solver, options=options, tol=spec.exchange_tol,
+                               max_rounds=spec.exchange_rounds, seed=seed)
+        return refined_result(result, ex)
+    except KeyboardInterrupt:
+        note = ("interrupted during the exchange loop: the best start is the multi-start's, not refined; its "
+                "value is a true worst case but possibly not the minimax of the basin")
+        return dataclasses.replace(result, partial=True, notes=(*result.notes, note)), None
+
+
 def _write(out: Path, result, data: dict, *, force: bool = False) -> None:
     from ..plots import save_figure
     from ..plots.optimize import layout_figure, starts_figure
@@ -120,18 +163,21 @@ def _write(out: Path, result, data: dict, *, force: bool = False) -> None:
         tmp = Path(tmp)
         atomic_write_text(tmp / "result.json", dump_json(data))
         if result.best_layout is not None:
-            write_layout(tmp / "layout.yaml", result.best_layout)
+            write_layout_and_exports(tmp / "layout.yaml", result.best_layout)  # records design_model
             how = (f"exact enumeration of {result.facts.get('selections_evaluated')} selections"
                    if result.problem.mounting.enumerated else f"best of {len(result.starts)} starts")
             title = (f"{result.problem.name}: {how}, "
                      f"{result.problem.objective_name} = {result.best.objective:.6f} (model {result.problem.model})")
             save_figure(layout_figure(result.best_layout, title=title, mount=result.problem.mounting,
-                                      min_separation=result.problem.min_separation, keep_out=result.problem.keep_out),
+                                      min_separation=result.problem.min_separation, keep_out=result.problem.keep_out,
+                                      units=result.problem.units),
                         tmp / "layout.png")
         save_figure(starts_figure(result), tmp / "starts.png")
 
 
 def _summary(result, data: dict, out: Path) -> str:
+    from ..optimize import AutoChoice
+
     prob = result.problem
     where = prob.mounting.phrase
     sym = f", symmetry {prob.symmetry}" if prob.symmetry else ""
@@ -143,6 +189,8 @@ def _summary(result, data: dict, out: Path) -> str:
         lines.append(f"solver: exact enumeration of {k if k is not None else 'all'} selections in "
                      f"{result.time_s:.2f} s" + (" (PARTIAL)" if result.partial else ""))
     else:
+        if result.solver_requested == "auto":  # the door's choice, as auto_choice's line says it
+            lines.append(AutoChoice(result.solver, {}, result.solver_reason).line)
         lines.append(f"solver {result.solver}: {len(result.starts)}/{result.n_starts} starts in {result.time_s:.2f} s"
                      + (" (PARTIAL)" if result.partial else ""))
     counts: dict[str, int] = {}
@@ -164,6 +212,8 @@ def _summary(result, data: dict, out: Path) -> str:
     if result.best is not None and not enumerated:
         at_best = sum(1 for s in result.starts if s.objective - result.best.objective <= prob.certify_tol)
         agree = f"{at_best} of {len(result.starts)} starts at the best value (within {prob.certify_tol:g})"
+        if data.get("worst_case") is not None:  # the starts' values are before the exchange loop refined the best
+            agree += " (the starts' values are before the exchange loop)"
     if result.bound is not None:
         lines.append(f"bound {result.bound:.9f}: {'CERTIFIED global optimum' if result.certified else 'not certified'}"
                      + (f", gap {result.gap:.3g}" if result.gap is not None else "")
@@ -184,24 +234,44 @@ def _summary(result, data: dict, out: Path) -> str:
         lines.append(f"bounding radius R = {facts['layout_bounding_radius']:.6g} m (mount "
                      f"{facts['mount_bounding_radius']:.6g} m); normalised by R: w_gdop {nz['w_gdop']:.6f}, "
                      f"gdop {nz['gdop']:.6f}")
+    tol_m = FEAS_TOL * prob.size  # the feasibility rule for lengths: short by at most 1e-7 a [m]
+
+    def short(v: float, sep: str) -> str:
+        if v > tol_m:
+            return f"{sep} VIOLATED by {v:.3g} m"
+        return f"{sep} short by {v:.2g} m, within the feasibility rule (1e-7 a = {tol_m:.2g} m)" if v > 0 else ""
+
     for key, rep in facts.get("mount_constraints", {}).items():
         if key == "min_separation":
             lines.append(f"min_separation {rep['required']:g} m: achieved {rep['achieved']:.6g} m"
-                         + (f", VIOLATED by {rep['violation']:.3g} m" if rep["violation"] > 1e-9 else ""))
+                         + short(rep["violation"], ","))
         elif key == "board":  # a board's outline, keep-outs and footprints (layout_opt.geometry.board)
             gaps = [f"{k['keep_out']} {k['nearest_gap'] * 1e3:.4g} mm" for k in rep["keep_outs"]]
             if "footprints" in rep:
                 gaps.append(f"footprints {rep['footprints']['nearest_gap'] * 1e3:.4g} mm")
             lines.append(f"board clearances (required {rep['clearance'] * 1e3:g} mm): " + ", ".join(gaps)
-                         + (f"; VIOLATED by {rep['violation']:.3g} m" if rep["violation"] > 1e-9 else ""))
+                         + short(rep["violation"], ";"))
         elif key == "keep_out":
             for cone in rep:
                 bad = " (VIOLATED)" if cone["violation_deg"] > 1e-7 else ""
                 lines.append(f"keep-out cone {cone['angle_deg']:g} deg around {cone['direction']}: nearest unit at "
                              f"{cone['achieved_deg']:.4f} deg{bad}")
+    worst = data.get("worst_case")
+    if worst is not None:
+        ex = worst["exchange"]
+        lines.append(f"exchange loop: {worst['rounds']} re-optimisation(s), "
+                     f"{len(ex['added_directions'])} direction(s) added, final beta {ex['final_beta']:g}; "
+                     f"{ex['message']}; multi-start best {worst['multistart_best_objective']:.9g}")
+        for c in worst["recheck"]:
+            lines.append(f"true worst case {c['term']} = {c['true']:.9g} (direction "
+                         f"[{', '.join(f'{x:.4f}' for x in c['direction'])}]); re-checked over "
+                         f"{c['n_directions']} directions + refinement: {c['recheck']:.9g} (relative difference "
+                         f"{c['relative_difference']:.2g})")
     for note in result.notes:
         lines.append(f"note: {note}")
-    lines.append(f"written: {out}/result.json, layout.yaml, layout.png, starts.png")
+    exports = ", ".join(EXPORT_FILES.values())
+    lines.append(f"written: {out}/result.json, layout.yaml, {exports}, layout.png, starts.png" if result.best_layout
+                 is not None else f"written: {out}/result.json, starts.png")
     return "\n".join(lines)
 
 

@@ -14,7 +14,10 @@
     constraints: []              # [{index: w_gdop, max: 0.9}]
     certify_tol: 1.0e-6          # optional: certified when best - bound <= this
     references: [layouts/x.yaml] # optional: layout files (relative to this file) evaluated as start points
-    solver: {name: ipopt, starts: 20, seed: 0, workers: 1, options: {}}
+    solver: {name: auto, starts: 20, seed: 0, workers: 1, options: {}}
+                                 # name: auto (the default: nlopt:LD_LBFGS without constraint rows, ipopt
+                                 # with them; layout_opt.optimize.solvers.auto_choice) or a solver's name,
+                                 # used unchanged; options without a name are IPOPT's (auto -> ipopt)
     # mounts (issue 4): cube (size = half-side a), plane (half_width: b, board |x| <= a, |y| <= b, z = 0),
     # cylinder (size = radius R, height: h, lateral surface), sites (sites: [{point: [x, y, z], axes: [...]}]),
     # stack (spacing: s, two boards at z = -+s/2); plane and stack take a board: section (issue 12):
@@ -285,7 +288,7 @@ class BoardSpec(BaseModel):
 class SolverSpec(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    name: str = "ipopt"
+    name: str = "auto"  # the solver door's rule (layout_opt.optimize.solvers.auto_choice)
     starts: int = Field(default=20, ge=1, le=MAX_COUNT)
     seed: int = Field(default=0, ge=0, le=2**64 - 1)
     workers: int = Field(default=1, ge=1, le=MAX_COUNT)  # above the cores: refused by the commands
@@ -386,6 +389,27 @@ def problem_from_mapping(data: dict[str, Any], *, file: str | None = None) -> tu
     """Validate a problem mapping; the problem and its solver section, or one-line InputError.
 
     Use :func:`load_problem_file` for the whole spec (reference layouts included).
+
+    Parameters
+    ----------
+    data : dict
+        The problem file's mapping (as ``yaml.safe_load`` returns it): ``name``, ``mount``, ``size`` a [m],
+        ``n``, ``objective``, the mount's keys (e.g. ``half_width`` [m]), ``constraints``, ``solver``, ...;
+        lengths in metres unless a key says otherwise (``*_mm``, ``*_deg``).
+    file : str, optional
+        The file the mapping came from; an :class:`~layout_opt.errors.InputError` names it with the key path.
+
+    Returns
+    -------
+    problem : DesignProblem
+        The frozen, validated problem (positions scaled by a inside: X = r / a).
+    solver : SolverSpec
+        The ``solver:`` section (name, starts, seed, workers, options).
+
+    Raises
+    ------
+    InputError
+        One line naming the file and the key path of the first invalid value.
     """
     problem, solver, _ = _build(data, file=file)
     return problem, solver
