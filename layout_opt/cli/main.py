@@ -43,6 +43,7 @@ COMMANDS: dict[str, str] = {
     "crb": "layout_opt.cli.crb",
     "export": "layout_opt.cli.export",
     "crb-study": "layout_opt.cli.crb_study",
+    "atlas": "layout_opt.cli.atlas",
 }
 
 
