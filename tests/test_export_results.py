@@ -28,8 +28,7 @@ COMMITTED = R.result_directories(R.default_roots(RESULTS))
 
 def test_committed_result_directories_are_found():
     names = {d.relative_to(RESULTS).as_posix() for d in COMMITTED}
-    assert {"triaxial-12", "board-triaxial-8", "pareto/gdop-n", "sweep/design-card"} <= names
-    assert not any(n.startswith("atlas") for n in names)
+    assert {"triaxial-12", "board-triaxial-8", "pareto/gdop-n", "sweep/design-card", "atlas"} <= names
 
 
 @pytest.mark.parametrize("directory", COMMITTED, ids=lambda d: d.relative_to(RESULTS).as_posix())

@@ -26,6 +26,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, dump_yaml, read_manifest
+from .export import exports_beside
 
 HELP = ("the atlas: best layouts with proven lower bounds for families of mounts, units and models over N "
         "(resumable, local or on a Dask cluster)")
@@ -93,7 +94,8 @@ def run(args: argparse.Namespace) -> int:
     bad = f"; {len(store.bad)} unreadable cache files ignored" if store.bad else ""
     print(f"atlas {spec.name}: {len(rows)} of {len(spec.cells)} cells ({result.computed} computed in "
           f"{result.time_s:.1f} s, {result.executor}; {result.from_store} from the cache{bad}); {n_cert} certified; "
-          f"{result.pending} pending; written: {out}/table.csv, table.md, atlas.json, figures/, layouts/"
+          f"{result.pending} pending; written: {out}/table.csv, table.md, atlas.json, figures/, "
+          f"layouts/ (NAME.yaml and its exports NAME.csv, .mat, .json, .placement.md, .html)"
           + (", README.md" if spec.readme_template else ""))
     return 0
 
@@ -138,6 +140,7 @@ def write_atlas(out: Path, result, *, force: bool = False) -> None:
             _keep_cache_file(out / "cache" / f"{r.key}.json", tmp / "cache" / f"{r.key}.json", dump_json(r.to_dict()))
             if r.layout is not None:
                 atomic_write_text(tmp / layout_path(r), dump_yaml(r.layout))
+                exports_beside(tmp / layout_path(r), r.model)  # CSV, .mat, JSON, placement, HTML beside it
         fams: dict[str, list] = {}
         for row in rows:
             fams.setdefault(row["family"], []).append(row)
