@@ -39,6 +39,7 @@ __all__ = [
     "atomic_write_text",
     "atomic_directory",
     "check_output_dir",
+    "check_output_file",
     "clean_stale_temporaries",
     "partial_path",
     "read_manifest",
@@ -221,6 +222,38 @@ def _check(p: Path, *, force: bool, flag: str) -> Path:
         raise InputError(f"{shown}: {_show(parent)} is not a directory")
     if not _writable(parent):
         raise InputError(f"{shown}: cannot write beside it, {_show(parent)} is read-only")
+    return p
+
+
+def check_output_file(path: str | Path, *, flag: str = "--out") -> Path:
+    """Refuse an output file path before any computation (:class:`InputError`, one line).
+
+    Refused: control characters in the path; a symbolic link (writing would replace the link, not its
+    target); an existing directory or anything else but a regular file; a path whose nearest existing
+    parent is not a directory or is read-only; an existing read-only file. An existing regular file is
+    replaced (atomically).
+    """
+    if str(path) == "" or "\0" in str(path):
+        raise InputError(f"{flag} {_show(path)}: expected a file path")
+    if any(unicodedata.category(c) == "Cc" for c in str(path)):
+        raise InputError(f"{flag} {_show(path)}: the path holds control characters (a newline, a tab, ...)")
+    p = Path(path)
+    shown = f"{flag} {_show(p)}"
+    if p.is_symlink():
+        raise InputError(f"{shown}: is a symbolic link; give the file itself (writing would replace the link)")
+    if p.is_dir():
+        raise InputError(f"{shown}: is a directory; give a file name")
+    if p.exists() and not p.is_file():
+        raise InputError(f"{shown}: exists and is not a regular file")
+    if p.exists() and not (p.stat().st_mode & 0o222):
+        raise InputError(f"{shown}: the file is read-only")
+    parent = p.absolute().parent
+    while not parent.exists() and not parent.is_symlink():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise InputError(f"{shown}: {_show(parent)} is not a directory")
+    if not _writable(parent):
+        raise InputError(f"{shown}: cannot write there, {_show(parent)} is read-only")
     return p
 
 

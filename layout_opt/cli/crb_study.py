@@ -13,8 +13,9 @@ import math
 import sys
 from pathlib import Path
 
+from ..config.common import check_workers
 from ..errors import InputError
-from ..io import atomic_directory, atomic_write_text, dump_json, dump_yaml
+from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, dump_yaml
 
 HELP = ("estimation-aware design study: crb_worst optima of N = 12 single free axes vs omega0, against the GDOP-"
         "optimal family and reference layouts; omega_index maps; blind layouts of the design card")
@@ -29,6 +30,9 @@ MAP_TITLES = {
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", metavar="DIR", default="results/crb/study", help="result directory (default "
                                                                              "results/crb/study)")
+    p.add_argument("--force", action="store_true",
+                   help="write into an existing --out directory that is not a layout-opt result directory "
+                        "(other files are kept)")
     p.add_argument("--omegas", type=float, nargs="+", metavar="W", help="omega0 values [rad/s] (default 1 1.25 1.5 "
                                                                         "1.75 2 2.5 3 4 5)")
     p.add_argument("--starts", type=int, default=8, metavar="K", help="random starts of the crb_worst optimum "
@@ -40,6 +44,7 @@ def configure(p: argparse.ArgumentParser) -> None:
                    help="relative agreement of smoothed and true worst case (default 1e-4)")
     p.add_argument("--bisect", type=int, default=4, metavar="K", help="bisection steps of the transition (default 4)")
     p.add_argument("--workers", type=int, default=1, metavar="W", help="worker processes of the multi-starts")
+    p.add_argument("--force-workers", action="store_true", help="allow more workers than CPU cores")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
 
@@ -55,6 +60,8 @@ def run(args: argparse.Namespace) -> int:
     omegas = tuple(args.omegas) if args.omegas else study.OMEGAS
     if any(not (w > 0 and math.isfinite(w)) for w in omegas) or list(omegas) != sorted(set(omegas)):
         raise InputError(f"--omegas: expected increasing positive rates [rad/s], got {list(omegas)}")
+    check_workers(args.workers, force=args.force_workers, source="--workers")
+    out = check_output_dir(args.out, force=args.force)  # before the study's minutes of computation
 
     def progress(msg: str) -> None:
         if not args.quiet:
@@ -63,8 +70,7 @@ def run(args: argparse.Namespace) -> int:
 
     data = study.run(omegas=omegas, starts=args.starts, family_starts=args.family_starts, seed=args.seed,
                      tol=args.tol, bisect_steps=args.bisect, workers=args.workers, progress=progress)
-    out = Path(args.out)
-    write_study(out, data)
+    write_study(out, data, force=args.force)
     br = data["transition"]["bracket"]
     print(f"crb study: {len(data['rows'])} omega0 values in {data['time_s']:.0f} s; the optimum leaves the "
           f"GDOP-optimal family below omega0 in {br if br else 'no bracket (no change on the grid)'}; written: {out}/")
@@ -174,12 +180,12 @@ def blind_md(data: dict) -> str:
     return "\n".join(out) + "\n"
 
 
-def write_study(out: Path, data: dict) -> None:
+def write_study(out: Path, data: dict, *, force: bool = False) -> None:
     from ..plots import save_figure
     from ..plots.crb import crb_vs_omega_figure, omega_index_maps_figure
     from ..studies.crb import TABLE_COLUMNS, table_rows
 
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, command="crb-study", force=force) as tmp:
         tmp = Path(tmp)
         plain = {k: v for k, v in data.items() if k not in ("layouts", "maps")}
         if "maps" in data:

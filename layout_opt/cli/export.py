@@ -16,6 +16,7 @@ from pathlib import Path
 from ..config.layout_file import load_layout
 from ..errors import InputError
 from ..export import FORMATS, export_content, write_export_file, write_exports
+from ..io import check_output_file
 from ..model import MODELS
 
 HELP = "export a layout as CSV, MATLAB .mat, JSON, a placement table in mm, or an interactive 3-D HTML view"
@@ -32,6 +33,8 @@ def configure(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.out and args.format != "all":
+        check_output_file(args.out)  # before reading and computing: a directory, a link, a read-only place
     layout = load_layout(args.file)
     try:
         if args.format == "all":

@@ -8,7 +8,7 @@ import math
 import sys
 from pathlib import Path
 
-from ..config.common import check_workers
+from ..config.common import check_design_size, check_workers
 from ..config.layout_file import load_layout
 from ..config.problem import load_problem_file
 from ..errors import InputError
@@ -60,6 +60,7 @@ class _Bar:
 
 def run(args: argparse.Namespace) -> int:
     problem, solver, file_refs = load_problem_file(args.problem)
+    check_design_size(problem.n, command="optimize", file=args.problem)
     out = Path(args.out) if args.out else Path("results") / problem.name
     check_output_dir(out, force=args.force)
     check_output_dir(partial_path(out), force=args.force, flag="--out (partial result)")

@@ -14,6 +14,7 @@ import argparse
 import math
 from pathlib import Path
 
+from ..config.common import check_design_size
 from ..config.layout_file import load_layout
 from ..config.pareto import load_pareto_problem
 from ..errors import InputError
@@ -41,6 +42,9 @@ def run(args: argparse.Namespace) -> int:
     import dataclasses
 
     problem, spec, setup, refs, solver, ref_starts = load_pareto_problem(args.problem)
+    check_design_size(problem.n, command="pareto", file=args.problem)
+    if spec.sweep == "n":
+        check_design_size(int(max(spec.values)), command="pareto", file=args.problem, key="pareto.values")
     out = Path(args.out) if args.out else Path("results") / "pareto" / problem.name
     check_output_dir(out, force=args.force)
     for flag, val, low in (("--points", args.points, 2), ("--starts", args.starts, 0)):

@@ -6,6 +6,7 @@ import argparse
 from dataclasses import asdict
 from pathlib import Path
 
+from ..config.common import check_design_size
 from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, dump_yaml
 from .progress import Progress
@@ -29,6 +30,8 @@ def run(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise InputError(f"--workers: expected an integer >= 1, got {args.workers}")
     spec = load_sweep(args.sweep)
+    for task in spec.tasks:
+        check_design_size(task.problem.n, command="sweep", file=args.sweep, key=f"families[{task.family}].n")
     out = Path(args.out) if args.out else Path("results") / "sweep" / spec.name
     check_output_dir(out, force=args.force)
     bar = Progress(len(spec.tasks), "sweep", unit="problems", enabled=not args.quiet)

@@ -27,7 +27,7 @@ from pydantic import BaseModel, ValidationError
 from ..errors import InputError, format_key_path, input_warning, short_repr
 
 __all__ = ["read_yaml_mapping", "validate_model", "as_vector3", "as_positive", "as_nonnegative", "as_file_name",
-           "as_size", "warn_unusual_size", "finite_float", "available_cores", "check_workers", "MAX_NAME_LENGTH",
+           "as_size", "warn_unusual_size", "finite_float", "available_cores", "check_workers", "check_design_size", "MAX_DESIGN_N", "MAX_NAME_LENGTH",
            "SIZE_RANGE", "USUAL_SIZE_RANGE"]
 
 MAX_FILE_BYTES = 10 * 1024 * 1024  # an input file above 10 MB is refused (layouts and problems are kB)
@@ -258,6 +258,30 @@ def check_workers(workers: int, *, force: bool, source: str, file: str | None = 
                          "than cores only share them and multiply the memory; use at most "
                          f"{cores} (or --force-workers)", file=file, key=source)
     return workers
+
+
+MAX_DESIGN_N = 100  # accelerometers (sensing axes) a design optimisation accepts
+_T_START_REF, _N_REF = 25.0, 50  # [s] one IPOPT start, N = 50 free single axes on the sphere (300 parameters)
+
+
+def check_design_size(n: int, *, command: str, file: str | None = None, key: str | None = "n") -> None:
+    """Refuse, up front, a design optimisation with more than :data:`MAX_DESIGN_N` accelerometers.
+
+    Why the limit: every solver start works on the dense derivatives of the (6..12) x N observation matrix
+    over all 2N..6N parameters. Measured on the project's 2-core machine (issue 13): one IPOPT start takes
+    about 25 s at N = 50 (free single axes on the sphere, 300 parameters) and did not finish in 240 s at
+    N = 100; the cost grows about as the cube of the parameter count, so N = 2000 would take weeks per start
+    and its memory grows past gigabytes. The largest committed design (a 96-axis board) needs 2.5 s per
+    SLSQP start. Above the limit the command stops with one line naming the limit and the estimate.
+    """
+    if n <= MAX_DESIGN_N:
+        return
+    est = _T_START_REF * (n / _N_REF) ** 3
+    when = (f"{est / 86400:.3g} days" if est >= 86400 else f"{est / 3600:.3g} h" if est >= 3600
+            else f"{est / 60:.3g} min")
+    raise InputError(f"N = {n} accelerometers: {command} supports at most N = {MAX_DESIGN_N} (one solver start "
+                     f"costs about {_T_START_REF:g} s at N = {_N_REF} and grows about as N^3: an estimated {when} "
+                     "per start here)", file=file, key=key)
 
 
 def finite_float(value: Any) -> float | None:
