@@ -438,7 +438,7 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
         p = s.file(f"deepmap{depth}.yaml", PROBLEM_TEXT + "x: " + "{a: " * depth + "1" + "}" * depth + "\n")
         add(Case("yaml", f"nested mappings depth {depth} in a problem", ["optimize", str(p), "--out",
                  str(s.path("o"))], timeout=30))
-    for cmd in (["evaluate"], ["redundancy"], ["verify"], ["crb", "--omega", "1", "0", "0"]):
+    for cmd in (["evaluate"], ["redundancy"], ["verify", "--problem", str(MODEL6)], ["crb", "--omega", "1", "0", "0"]):
         add(Case("yaml", f"/dev/zero as the layout ({cmd[0]})", [cmd[0], "/dev/zero", *cmd[1:]], timeout=30))
     add(Case("yaml", "/dev/zero as the problem", ["optimize", "/dev/zero", "--out", str(s.path("o"))], timeout=30))
     add(Case("yaml", "/dev/zero as --problem", ["sensitivity", str(layout), "--problem", "/dev/zero"], timeout=30))
@@ -531,8 +531,8 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
         txt = LAYOUT_TEXT.replace("axis: [", "axis: [" + ", ".join(map(str, axis)) + "] #", 1)
         txt = re.sub(r"\] #[^}]*\}", "]}", txt, count=1)
         p = s.file(f"{name}.yaml", txt)
-        for cmd in ("evaluate", "redundancy", "verify"):
-            add(Case("values", f"{name} ({cmd})", [cmd, str(p)], err="accelerometers"))
+        for cmd in (["evaluate"], ["redundancy"], ["verify", "--problem", str(MODEL6)]):
+            add(Case("values", f"{name} ({cmd[0]})", [cmd[0], str(p), *cmd[1:]], err="accelerometers"))
     for name, position in (("nan-pos", [".nan", 0, 0]), ("inf-pos", ["-.inf", 0, 0]), ("short-pos", [0.035]),
                            ("str-pos", ["'0.035'", 0, 0])):
         txt = re.sub(r"position: \[[^\]]*\]", "position: [" + ", ".join(map(str, position)) + "]", LAYOUT_TEXT,
@@ -542,9 +542,8 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
             extra = ["--format", "csv"] if cmd == "export" else []
             add(Case("values", f"{name} ({cmd})", [cmd, str(p), *extra], err="accelerometers"))
     p = lay("scaled-1e300", positions=[[x * 1e300 for x in q] for q in pos])
-    for cmd in ("evaluate", "redundancy", "verify", "export"):
-        add(Case("values", f"positions scaled by 1e300 ({cmd})", [cmd, str(p), *(["--format", "csv"] if cmd ==
-                 "export" else [])], codes=(2,)))
+    for cmd in (["evaluate"], ["redundancy"], ["verify", "--problem", str(MODEL6)], ["export", "--format", "csv"]):
+        add(Case("values", f"positions scaled by 1e300 ({cmd[0]})", [cmd[0], str(p), *cmd[1:]], codes=(2,)))
     p = lay("scaled-1e-300", positions=[[x * 1e-300 for x in q] for q in pos], size=1e-300)
     add(Case("values", "positions and size scaled by 1e-300", ["evaluate", str(p)], codes=(2,)))
     origin = lay("all-at-origin", positions=[[0, 0, 0]] * 12)
