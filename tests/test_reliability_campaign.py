@@ -164,3 +164,27 @@ def test_campaign_summary_is_committed_with_every_category():
     assert data["total"]["tried"] >= 300
     assert {"outdir", "yaml", "values", "flags", "degenerate", "defaults", "signals", "concurrent", "kill9",
             "large_n"} <= set(data["categories"])
+
+
+# -- counts typed on the command line: a 400-digit --starts crashed (OverflowError), sweep had no worker cap ---
+
+def test_huge_starts_on_the_command_line_are_one_line(tmp_path, capsys, no_computation):
+    f = tmp_path / "p.yaml"
+    f.write_text(SMALL.format(n=6))
+    assert main(["optimize", str(f), "--starts", "9" * 400, "--out", str(tmp_path / "o")]) == 2
+    _one_line(capsys, "--starts: expected at most 1,000,000")
+    front = tmp_path / "front.yaml"
+    front.write_text(SMALL.format(n=6) + "pareto: {objectives: [gdop, n], values: [6, 8], starts: 1, seed: 0}\n")
+    assert main(["pareto", str(front), "--starts", "9" * 400, "--out", str(tmp_path / "f")]) == 2
+    _one_line(capsys, "--starts: expected at most 1,000,000")
+
+
+def test_sweep_caps_workers_at_the_cores(tmp_path, capsys, no_computation):
+    base = tmp_path / "base.yaml"
+    base.write_text(SMALL.format(n=6))
+    s = tmp_path / "sweep.yaml"
+    s.write_text(f"name: w\nbase: {base}\nsolver: {{name: ipopt, starts: 1, seed: 0}}\n"
+                 "families:\n  - label: a\n    set: {units: single}\n    n: [6]\n")
+    n = len(os.sched_getaffinity(0)) + 1
+    assert main(["sweep", str(s), "--workers", str(n), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    _one_line(capsys, f"{n} worker processes", "--force-workers")

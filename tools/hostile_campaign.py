@@ -39,9 +39,9 @@ import sys
 import tempfile
 import time
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS = ROOT / "problems"
@@ -288,7 +288,7 @@ def layout_text(name: str, positions, axes, size: float = 0.035, extra: str = ""
     if extra:
         lines.append(extra.rstrip("\n"))
     lines.append("accelerometers:")
-    for i, (p, u) in enumerate(zip(positions, axes)):
+    for i, (p, u) in enumerate(zip(positions, axes, strict=True)):
         lines.append(f"  - {{name: A{i + 1}, position: [{', '.join(repr(float(x)) for x in p)}], "
                      f"axis: [{', '.join(repr(float(x)) for x in u)}]}}")
     return "\n".join(lines) + "\n"
@@ -433,7 +433,7 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
     add(Case("yaml", "self-referencing alias", ["evaluate", str(s.file("loop.yaml", "a: &a [1, *a]\n" + LAYOUT_TEXT))],
              codes=(2,), timeout=30))
     add(Case("yaml", "small anchors and aliases still work", ["evaluate", str(s.file("anch.yaml", LAYOUT_TEXT.replace(
-        "size: 0.035", "size: &s 0.035\nnote: *s", 1)))], codes=(0,)))
+        "size: 0.035", "size: &s 0.035\nmeta: {again: *s}", 1)))], codes=(0,)))
     for depth in (200, 5000, 50000):
         for cmd in ("evaluate", "redundancy"):
             p = s.file(f"deep{depth}.yaml", LAYOUT_TEXT.replace("size: 0.035", "size: " + "[" * depth + "]" * depth))
@@ -510,7 +510,6 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
 
     tiny = [[1e-320 * (1 if a > 0 else -1 if a < 0 else 0) for a in u] for u in ax]
     huge = [[1e308 * (1 if a > 0 else -1 if a < 0 else 0) for a in u] for u in ax]
-    ref_gdop = {}
 
     def same_gdop(r, tag="paper"):
         try:
@@ -607,7 +606,7 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
         if key == "name":
             txt = LAYOUT_TEXT.replace("{name: A2,", "{name: A1,", 1)
         add(Case("values", f"accelerometer key {key} (unknown / duplicate)", ["evaluate", str(s.file("ak.yaml", txt))],
-                 err="accelerometers|A1|name"))
+                 err="accelerometers|A1|name|duplicate"))
     add(Case("values", "layout unknown key", ["evaluate", str(s.file("luk.yaml", LAYOUT_TEXT + "sise: 0.035\n"))],
              err="sise"))
     sens_p = PROBLEM_TEXT
@@ -639,7 +638,7 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
         (["optimize", str(small), "--starts", "9" * 400], "starts"),
         (["sweep", str(sweep), "--workers", "16"], "workers"), (["sweep", str(sweep), "--workers", "-1"], "workers"),
         (["crb-study", "--workers", "16", "--out", str(s.path("o"))], "workers"),
-        (["pareto", str(pareto), "--points", "0"], "points"), (["pareto", str(pareto), "--starts", "0"], "starts"),
+        (["pareto", str(pareto), "--points", "0"], "points"), (["pareto", str(pareto), "--starts", "-1"], "starts"),
         (["redundancy", str(layout), "--k-max", "99"], "k-max"), (["redundancy", str(layout), "--trials", "-1",
                                                                   "--fdi"], "trials"),
         (["redundancy", str(layout), "--sigma", "-1", "--fdi"], "sigma"),
@@ -751,8 +750,9 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
     add(Case("defaults", "redundancy of an optimize layout defaults to its design model and says so",
              ["redundancy", str(opt_out / "layout.yaml")], codes=(0,), before=make_opt,
              err=r"model 6.*design", check=lambda r: None if "model 6" in r.stdout else "not model 6"))
-    add(Case("defaults", "redundancy --json of an optimize layout: model 6", ["redundancy", str(opt_out / "layout.yaml"),
-             "--json"], codes=(0,), check=lambda r: None if '"6"' in r.stdout or ': 6' in r.stdout else "not model 6"))
+    add(Case("defaults", "redundancy --json of an optimize layout: model 6",
+             ["redundancy", str(opt_out / "layout.yaml"), "--json"], codes=(0,),
+             check=lambda r: None if '"6"' in r.stdout or ': 6' in r.stdout else "not model 6"))
     add(Case("defaults", "redundancy without a design model names its default", ["redundancy", str(layout)],
              codes=(0,), err="default"))
     cyl = (PROBLEMS / "cylinder-single-12.yaml").read_text()
@@ -798,8 +798,9 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
 
     # ---- signals (items 3, 4) ----
     big = s.file("sig-problem.yaml", PROBLEM_TEXT)
-    sig_sweep = s.file("sig-sweep.yaml", f"name: interrupt-me\nbase: {big}\nsolver: {{name: ipopt, starts: 400, "
-                       "seed: 0}\nfamilies:\n  - label: a\n    set: {units: single, axes: free}\n    n: [9, 10, 11, 12]\n")
+    sig_sweep = s.file("sig-sweep.yaml", f"name: interrupt-me\nbase: {big}\nsolver: {{name: ipopt, "
+                       "starts: 400, seed: 0}\nfamilies:\n  - label: a\n    set: {units: single, axes: free}\n"
+                       "    n: [9, 10, 11, 12]\n")
     sig_front = PROBLEMS / "pareto/gdop-worst-failure-7.yaml"
     n_sig = 2 if quick else 4
     for k in range(n_sig):
@@ -934,7 +935,7 @@ def run_kill9(s: Scratch, rng: random.Random, rounds: int) -> list[Outcome]:
     """kill -9 an optimize at a random moment, then rerun into the same directory: exit 0, temporaries gone."""
     prob = s.file("k9.yaml", SMALL_PROBLEM.format(name="k9", starts=400))
     outcomes = []
-    for r in range(rounds):
+    for _ in range(rounds):
         out = s.path("kill9")
         _fake_result(out, "optimize")
         before = tree(out)

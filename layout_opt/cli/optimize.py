@@ -10,8 +10,8 @@ from pathlib import Path
 
 from ..config.common import check_design_size, check_workers
 from ..config.layout_file import load_layout
-from ..config.problem import load_problem_file
-from ..errors import InputError
+from ..config.problem import MAX_COUNT, load_problem_file
+from ..errors import InputError, short_repr
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path, write_layout
 from ..optimize import optimize, stationarity
 from ..optimize.serialize import result_dict, stationarity_dict
@@ -67,6 +67,8 @@ def run(args: argparse.Namespace) -> int:
     for flag, val, low in (("--starts", args.starts, 1), ("--seed", args.seed, 0), ("--workers", args.workers, 1)):
         if val is not None and val < low:
             raise InputError(f"{flag}: expected an integer >= {low}, got {val}")
+    if args.starts is not None and args.starts > MAX_COUNT:
+        raise InputError(f"--starts: expected at most {MAX_COUNT:,}, got {short_repr(args.starts)}")
     name = args.solver or solver.name
     options = solver.options if args.solver in (None, solver.name) else {}
     starts = args.starts or solver.starts

@@ -17,7 +17,8 @@ from pathlib import Path
 from ..config.common import check_design_size
 from ..config.layout_file import load_layout
 from ..config.pareto import load_pareto_problem
-from ..errors import InputError
+from ..config.problem import MAX_COUNT
+from ..errors import InputError, short_repr
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, write_layout
 from ..model import lower_bounds
 from ..pareto import ParetoResult, trace_front
@@ -50,6 +51,8 @@ def run(args: argparse.Namespace) -> int:
     for flag, val, low in (("--points", args.points, 2), ("--starts", args.starts, 0)):
         if val is not None and val < low:
             raise InputError(f"{flag}: expected an integer >= {low}, got {val}")
+        if val is not None and val > MAX_COUNT:
+            raise InputError(f"{flag}: expected at most {MAX_COUNT:,}, got {short_repr(val)}")
     if args.points is not None:
         spec = dataclasses.replace(spec, points=args.points)
     if args.starts is not None:

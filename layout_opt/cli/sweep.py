@@ -6,7 +6,7 @@ import argparse
 from dataclasses import asdict
 from pathlib import Path
 
-from ..config.common import check_design_size
+from ..config.common import check_design_size, check_workers
 from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, dump_yaml
 from .progress import Progress
@@ -20,7 +20,9 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--force", action="store_true",
                    help="write into an existing --out directory that is not a layout-opt result directory "
                         "(its other files are kept)")
-    p.add_argument("--workers", type=int, default=1, metavar="W", help="worker processes (default 1)")
+    p.add_argument("--workers", type=int, default=1, metavar="W", help="worker processes (default 1; at most "
+                   "the CPU cores unless --force-workers)")
+    p.add_argument("--force-workers", action="store_true", help="allow more workers than CPU cores")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
 
@@ -29,6 +31,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.workers < 1:
         raise InputError(f"--workers: expected an integer >= 1, got {args.workers}")
+    check_workers(args.workers, force=args.force_workers, source="--workers")
     spec = load_sweep(args.sweep)
     for task in spec.tasks:
         check_design_size(task.problem.n, command="sweep", file=args.sweep, key=f"families[{task.family}].n")

@@ -27,7 +27,8 @@ from pydantic import BaseModel, ValidationError
 from ..errors import InputError, format_key_path, input_warning, short_repr
 
 __all__ = ["read_yaml_mapping", "validate_model", "as_vector3", "as_positive", "as_nonnegative", "as_file_name",
-           "as_size", "warn_unusual_size", "finite_float", "available_cores", "check_workers", "check_design_size", "MAX_DESIGN_N", "MAX_NAME_LENGTH",
+           "as_size", "warn_unusual_size", "finite_float", "available_cores", "check_workers",
+           "check_design_size", "MAX_DESIGN_N", "MAX_NAME_LENGTH",
            "SIZE_RANGE", "USUAL_SIZE_RANGE"]
 
 MAX_FILE_BYTES = 10 * 1024 * 1024  # an input file above 10 MB is refused (layouts and problems are kB)
