@@ -188,3 +188,17 @@ def test_sweep_caps_workers_at_the_cores(tmp_path, capsys, no_computation):
     n = len(os.sched_getaffinity(0)) + 1
     assert main(["sweep", str(s), "--workers", str(n), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     _one_line(capsys, f"{n} worker processes", "--force-workers")
+
+
+def test_sensitivity_samples_flag_has_the_files_limit(capsys, monkeypatch):
+    """``--samples 10000000000000`` was accepted and ran the Monte-Carlo (a silent hang); the file's
+    ``samples`` was already capped at 10^8."""
+    import layout_opt.cli.sensitivity as cli_sens
+
+    def boom(*a, **k):
+        raise AssertionError("the Monte-Carlo ran")
+
+    monkeypatch.setattr(cli_sens, "monte_carlo", boom)
+    prob = PROBLEMS / "sensitivity-paper.yaml"
+    assert main(["sensitivity", str(PAPER), "--problem", str(prob), "--samples", "10000000000000"]) == 2
+    _one_line(capsys, "--samples: expected an integer 2 .. 100,000,000")

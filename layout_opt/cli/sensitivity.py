@@ -10,8 +10,8 @@ import argparse
 import math
 
 from ..config.layout_file import choose_model, load_layout
-from ..config.sensitivity import load_sensitivity_file
-from ..errors import InputError
+from ..config.sensitivity import MAX_SAMPLES, load_sensitivity_file
+from ..errors import InputError, short_repr
 from ..io import dump_json
 from ..model import MODELS, evaluate_model
 from ..sensitivity import first_order, first_order_remainder_bound, monte_carlo
@@ -34,6 +34,9 @@ def configure(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.samples is not None and args.samples < 2:
         raise InputError(f"--samples: expected an integer >= 2, got {args.samples}")
+    if args.samples is not None and args.samples > MAX_SAMPLES:
+        raise InputError(f"--samples: expected an integer 2 .. {MAX_SAMPLES:,} (the sensitivity section's "
+                         f"limit), got {short_repr(args.samples)}")
     if args.seed is not None and args.seed < 0:
         raise InputError(f"--seed: expected a non-negative integer, got {args.seed}")
     spec, problem_model = load_sensitivity_file(args.problem)

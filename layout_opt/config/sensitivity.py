@@ -43,7 +43,9 @@ from ..sensitivity import (
 from .common import as_nonnegative, as_positive, as_vector3, read_yaml_mapping, validate_model
 from .layout_file import as_model_name
 
-__all__ = ["SensitivitySpec", "ExcitationSpec", "SinusoidSpec", "load_sensitivity_section",
+MAX_SAMPLES = 100_000_000  # Monte-Carlo samples a section or --samples may ask for
+
+__all__ = ["MAX_SAMPLES", "SensitivitySpec", "ExcitationSpec", "SinusoidSpec", "load_sensitivity_section",
            "load_sensitivity_file", "sensitivity_from_mapping"]
 
 
@@ -140,7 +142,7 @@ class SensitivitySpec(BaseModel):
     distribution: Literal["uniform", "normal"] = "uniform"
     scale_factor_error: Any = 0.0
     bias_error: Any = 0.0
-    samples: int = Field(default=4000, ge=2, le=100_000_000)
+    samples: int = Field(default=4000, ge=2, le=MAX_SAMPLES)
     seed: int = Field(default=0, ge=0)
     gravity: bool = False
     gravity_direction: Any = (0.0, 0.0, 1.0)
