@@ -202,3 +202,11 @@ def test_sensitivity_samples_flag_has_the_files_limit(capsys, monkeypatch):
     prob = PROBLEMS / "sensitivity-paper.yaml"
     assert main(["sensitivity", str(PAPER), "--problem", str(prob), "--samples", "10000000000000"]) == 2
     _one_line(capsys, "--samples: expected an integer 2 .. 100,000,000")
+
+
+@pytest.mark.parametrize("flag, values", [("--omega", ["1e308", "1e308", "0"]), ("--alpha", ["1e7", "0", "0"])])
+def test_crb_refuses_rates_whose_squares_overflow(capsys, flag, values):
+    """``--omega 1e308 1e308 0`` printed RuntimeWarnings and a report of inf / nan, exit 0."""
+    extra = [] if flag == "--omega" else ["--omega", "1", "0", "0"]
+    assert main(["crb", str(PAPER), flag, *values, *extra]) == 2
+    _one_line(capsys, f"{flag}: expected a magnitude of at most 1e+06")

@@ -41,10 +41,17 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
 
+MAX_RATE = 1e6  # [rad/s] and [rad/s^2]: |omega|, |alpha| beyond it square past 1e12 and lose the readings
+
+
 def _finite(flag: str, values) -> None:
     for v in values:
         if not math.isfinite(v):
             raise InputError(f"{flag}: expected finite numbers, got {v!r}")
+    size = math.hypot(*(float(v) for v in values))
+    if size > MAX_RATE:
+        raise InputError(f"{flag}: expected a magnitude of at most {MAX_RATE:g} (rad/s, rad/s^2), got {size:g} "
+                         "(its squares would overflow the readings)")
 
 
 def _noise(layout: Layout, args: argparse.Namespace) -> tuple[np.ndarray | float, str]:
