@@ -210,3 +210,17 @@ def test_crb_refuses_rates_whose_squares_overflow(capsys, flag, values):
     extra = [] if flag == "--omega" else ["--omega", "1", "0", "0"]
     assert main(["crb", str(PAPER), flag, *values, *extra]) == 2
     _one_line(capsys, f"{flag}: expected a magnitude of at most 1e+06")
+
+
+@pytest.mark.parametrize("n, needle", [("100000", "N = 100000 accelerometers: isolability supports at most"),
+                                       ("9-999999999999", "--n / --angles: expected lists like 9-18")])
+def test_isolability_refuses_huge_counts_up_front(tmp_path, capsys, monkeypatch, n, needle):
+    """``--n 100000`` went straight into the optimiser (a silent hang); a huge range built a list first."""
+    import layout_opt.isolability as iso
+
+    def boom(*a, **k):
+        raise AssertionError("the study ran")
+
+    monkeypatch.setattr(iso, "price_of_isolability", boom)
+    assert main(["isolability", "--n", n, "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    _one_line(capsys, needle)

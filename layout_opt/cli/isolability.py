@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 
+from ..config.common import MAX_DESIGN_N, check_design_size
 from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json
 from ..report import fmt
@@ -18,6 +19,8 @@ def _int_range(text: str) -> list[int]:
     for part in text.split(","):
         if "-" in part:
             lo, hi = part.split("-", 1)
+            if int(hi) - int(lo) > MAX_DESIGN_N:  # no list of a billion counts
+                raise ValueError(part)
             out += list(range(int(lo), int(hi) + 1))
         else:
             out.append(int(part))
@@ -55,6 +58,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--angles: expected angles in (0, 90) degrees, got {args.angles!r}")
     if args.starts < 1:
         raise InputError(f"--starts: expected a positive integer, got {args.starts}")
+    check_design_size(max(ns), command="isolability", key=None)
     out = check_output_dir(args.out, force=args.force)
     bar = Progress(len(ns) * (1 + len(angles)), "isolability", unit="cells", enabled=not args.quiet)
 
