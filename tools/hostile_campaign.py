@@ -754,7 +754,7 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
              ["redundancy", str(opt_out / "layout.yaml"), "--json"], codes=(0,),
              check=lambda r: None if '"6"' in r.stdout or ': 6' in r.stdout else "not model 6"))
     add(Case("defaults", "redundancy without a design model names its default", ["redundancy", str(layout)],
-             codes=(0,), err="default"))
+             codes=(0,), out=r"^decoding with model 9 \(a default"))
     cyl = (PROBLEMS / "cylinder-single-12.yaml").read_text()
     for design, prob_text in (("6", PROBLEM_TEXT), ("6-cyl", cyl), ("9", (PROBLEMS / "paper-sphere-dual-12.yaml")
                                                                  .read_text().replace(
@@ -765,7 +765,7 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
         add(Case("defaults", f"minimal sensitivity section on a model-{design} problem decodes with model {model}",
                  ["sensitivity", str(layout if design != "6-cyl" else opt_out / "layout.yaml"), "--problem", str(p),
                   "--samples", "300"], codes=(0,), out=rf"decoding with model {model}"))
-    for cmd in (["evaluate"], ["verify", "--problem", str(MODEL6)], ["export", "--format", "json"],
+    for cmd in (["evaluate"], ["verify", "--problem", str(small)], ["export", "--format", "json"],
                 ["crb", "--omega", "1", "0", "0"]):
         add(Case("defaults", f"{cmd[0]} of an optimize layout runs", [cmd[0], str(opt_out / "layout.yaml"), *cmd[1:]],
                  codes=(0,)))
@@ -873,7 +873,7 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
 def _strip_times(d):
     if isinstance(d, dict):
         return {k: _strip_times(v) for k, v in d.items() if not (k.endswith("time_s") or k in (
-            "time", "elapsed", "timing", "wall_s", "cpu_s", "started", "finished", "machine", "date", "version"))}
+            "time", "seconds", "elapsed", "timing", "wall_s", "cpu_s", "started", "finished", "machine", "date", "version"))}
     if isinstance(d, list):
         return [_strip_times(v) for v in d]
     return d
