@@ -870,10 +870,13 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
     return cases
 
 
+TIMING_KEYS = ("time", "seconds", "elapsed", "timing", "wall_s", "cpu_s", "started", "finished", "machine", "date",
+               "version")
+
+
 def _strip_times(d):
     if isinstance(d, dict):
-        return {k: _strip_times(v) for k, v in d.items() if not (k.endswith("time_s") or k in (
-            "time", "seconds", "elapsed", "timing", "wall_s", "cpu_s", "started", "finished", "machine", "date", "version"))}
+        return {k: _strip_times(v) for k, v in d.items() if not (k.endswith("time_s") or k in TIMING_KEYS)}
     if isinstance(d, list):
         return [_strip_times(v) for v in d]
     return d
