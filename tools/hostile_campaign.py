@@ -749,7 +749,7 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
                        env=env(), capture_output=True, cwd=s.root, timeout=120)
     add(Case("defaults", "redundancy of an optimize layout defaults to its design model and says so",
              ["redundancy", str(opt_out / "layout.yaml")], codes=(0,), before=make_opt,
-             err=r"model 6.*design", check=lambda r: None if "model 6" in r.stdout else "not model 6"))
+             out=r"^decoding with model 6 \(the model this layout was designed for\)"))
     add(Case("defaults", "redundancy --json of an optimize layout: model 6",
              ["redundancy", str(opt_out / "layout.yaml"), "--json"], codes=(0,),
              check=lambda r: None if '"6"' in r.stdout or ': 6' in r.stdout else "not model 6"))
