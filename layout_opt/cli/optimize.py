@@ -16,10 +16,10 @@ import math
 import sys
 from pathlib import Path
 
-from ..config.common import check_workers
+from ..config.common import check_design_size, check_workers
 from ..config.layout_file import load_layout
-from ..config.problem import load_problem_file
-from ..errors import InputError
+from ..config.problem import MAX_COUNT, load_problem_file
+from ..errors import InputError, short_repr
 from ..export import EXPORT_FILES
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, partial_path
 from ..optimize import FEAS_TOL, optimize, stationarity
@@ -73,12 +73,15 @@ class _Bar:
 
 def run(args: argparse.Namespace) -> int:
     problem, solver, file_refs = load_problem_file(args.problem)
+    check_design_size(problem.n, command="optimize", file=args.problem)
     out = Path(args.out) if args.out else Path("results") / problem.name
     check_output_dir(out, force=args.force)
     check_output_dir(partial_path(out), force=args.force, flag="--out (partial result)")
     for flag, val, low in (("--starts", args.starts, 1), ("--seed", args.seed, 0), ("--workers", args.workers, 1)):
         if val is not None and val < low:
             raise InputError(f"{flag}: expected an integer >= {low}, got {val}")
+    if args.starts is not None and args.starts > MAX_COUNT:
+        raise InputError(f"--starts: expected at most {MAX_COUNT:,}, got {short_repr(args.starts)}")
     name = args.solver or solver.name
     options = solver.options if args.solver in (None, solver.name) else {}
     starts = args.starts or solver.starts

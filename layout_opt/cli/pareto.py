@@ -14,9 +14,11 @@ import argparse
 import math
 from pathlib import Path
 
+from ..config.common import check_design_size
 from ..config.layout_file import load_layout
 from ..config.pareto import load_pareto_problem
-from ..errors import InputError
+from ..config.problem import MAX_COUNT
+from ..errors import InputError, short_repr
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json
 from ..model import lower_bounds
 from ..pareto import ParetoResult, trace_front
@@ -42,11 +44,16 @@ def run(args: argparse.Namespace) -> int:
     import dataclasses
 
     problem, spec, setup, refs, solver, ref_starts = load_pareto_problem(args.problem)
+    check_design_size(problem.n, command="pareto", file=args.problem)
+    if spec.sweep == "n":
+        check_design_size(int(max(spec.values)), command="pareto", file=args.problem, key="pareto.values")
     out = Path(args.out) if args.out else Path("results") / "pareto" / problem.name
     check_output_dir(out, force=args.force)
     for flag, val, low in (("--points", args.points, 2), ("--starts", args.starts, 0)):
         if val is not None and val < low:
             raise InputError(f"{flag}: expected an integer >= {low}, got {val}")
+        if val is not None and val > MAX_COUNT:
+            raise InputError(f"{flag}: expected at most {MAX_COUNT:,}, got {short_repr(val)}")
     if args.points is not None:
         spec = dataclasses.replace(spec, points=args.points)
     if args.starts is not None:

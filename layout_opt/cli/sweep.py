@@ -7,6 +7,7 @@ import sys
 from dataclasses import asdict, replace
 from pathlib import Path
 
+from ..config.common import check_design_size, check_workers
 from ..errors import InputError
 from ..io import atomic_directory, atomic_write_text, check_output_dir, dump_json, dump_yaml
 from .export import exports_beside
@@ -25,6 +26,7 @@ def configure(p: argparse.ArgumentParser) -> None:
                    help="worker processes, or auto (default): inline when the estimated work is too small to "
                         "pay for worker start-up, else a pool of the usable cores; the choice is printed and "
                         "recorded in sweep.json")
+    p.add_argument("--force-workers", action="store_true", help="allow more workers than CPU cores")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
 
@@ -39,7 +41,11 @@ def run(args: argparse.Namespace) -> int:
             workers = 0
         if workers < 1:
             raise InputError(f"--workers: expected an integer >= 1 or auto, got {args.workers}")
+    if workers != "auto":
+        check_workers(workers, force=args.force_workers, source="--workers")
     spec = load_sweep(args.sweep)
+    for task in spec.tasks:
+        check_design_size(task.problem.n, command="sweep", file=args.sweep, key=f"families[{task.family}].n")
     out = Path(args.out) if args.out else Path("results") / "sweep" / spec.name
     check_output_dir(out, force=args.force)
     bar = Progress(len(spec.tasks), "sweep", unit="problems", enabled=not args.quiet)
