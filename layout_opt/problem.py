@@ -339,6 +339,21 @@ class DesignProblem:
             rows += self.mount_constraints.n_rows(self.n)
         return rows
 
+    def scales_linearly(self, solver: str) -> bool:
+        """Whether a run with ``solver`` takes the path whose cost is linear in N: a first-order solver
+        (``auto`` picks LBFGS when there are no constraint rows) on the mapped build
+        (:func:`layout_opt.symbolic.mapped_supported`: sphere, index terms, no extras). Measured on 2 cores:
+        4 starts of N = 9999 free triads in 84 s and 1.8 GB, N = 2001 in 8 s."""
+        from .symbolic import mapped_supported
+
+        mount = self.mounting
+        if solver not in ("auto", "nlopt:LD_LBFGS") or self.n_constraint_rows or not mount.linear_cost:
+            return False
+        if self.model in mount.exact_models:  # the exact pieces (patterns), not one chart
+            return False
+        names = sorted({k for k, _ in self.objective})
+        return all(mapped_supported(piece.param, names, dict(self.extras)) for piece in self.subproblems())
+
     def compile(self, piece: SubProblem):
         """The compiled CasADi functions of one piece (cached per process)."""
         from .symbolic import compile_problem

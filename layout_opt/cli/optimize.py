@@ -73,7 +73,8 @@ class _Bar:
 
 def run(args: argparse.Namespace) -> int:
     problem, solver, file_refs = load_problem_file(args.problem)
-    check_design_size(problem.n, command="optimize", file=args.problem)
+    check_design_size(problem.n, command="optimize", file=args.problem,
+                      linear=problem.scales_linearly(args.solver or solver.name))
     out = Path(args.out) if args.out else Path("results") / problem.name
     check_output_dir(out, force=args.force)
     check_output_dir(partial_path(out), force=args.force, flag="--out (partial result)")

@@ -28,7 +28,7 @@ from ..errors import InputError, format_key_path, input_warning, short_repr
 
 __all__ = ["read_yaml_mapping", "validate_model", "as_vector3", "as_positive", "as_nonnegative", "as_file_name",
            "as_size", "warn_unusual_size", "finite_float", "available_cores", "check_workers",
-           "check_design_size", "MAX_DESIGN_N", "MAX_NAME_LENGTH",
+           "check_design_size", "MAX_DESIGN_N", "MAX_DESIGN_N_LINEAR", "MAX_NAME_LENGTH",
            "SIZE_RANGE", "USUAL_SIZE_RANGE"]
 
 MAX_FILE_BYTES = 10 * 1024 * 1024  # an input file above 10 MB is refused (layouts and problems are kB)
@@ -262,10 +262,12 @@ def check_workers(workers: int, *, force: bool, source: str, file: str | None = 
 
 
 MAX_DESIGN_N = 100  # accelerometers (sensing axes) a design optimisation accepts
+MAX_DESIGN_N_LINEAR = 10000  # ... on the linear-cost path (LBFGS on the mapped build: sphere, no constraint rows)
 _T_START_REF, _N_REF = 25.0, 50  # [s] one IPOPT start, N = 50 free single axes on the sphere (300 parameters)
 
 
-def check_design_size(n: int, *, command: str, file: str | None = None, key: str | None = "n") -> None:
+def check_design_size(n: int, *, command: str, file: str | None = None, key: str | None = "n",
+                      linear: bool = False) -> None:
     """Refuse, up front, a design optimisation with more than :data:`MAX_DESIGN_N` accelerometers.
 
     Why the limit: every solver start works on the dense derivatives of the (6..12) x N observation matrix
@@ -274,15 +276,25 @@ def check_design_size(n: int, *, command: str, file: str | None = None, key: str
     N = 100; the cost grows about as the cube of the parameter count, so N = 2000 would take weeks per start
     and its memory grows past gigabytes. The largest committed design (a 96-axis board) needs 2.5 s per
     SLSQP start. Above the limit the command stops with one line naming the limit and the estimate.
+
+    ``linear``: the run takes the path whose cost is linear in N
+    (:meth:`layout_opt.problem.DesignProblem.scales_linearly`: LBFGS on the mapped build, a sphere without
+    constraint rows); its limit is :data:`MAX_DESIGN_N_LINEAR` (N = 9999: 4 starts in 84 s and 1.8 GB here).
     """
-    if n <= MAX_DESIGN_N:
+    limit = MAX_DESIGN_N_LINEAR if linear else MAX_DESIGN_N
+    if n <= limit:
         return
     est = _T_START_REF * (n / _N_REF) ** 3
     when = (f"{est / 86400:.3g} days" if est >= 86400 else f"{est / 3600:.3g} h" if est >= 3600
             else f"{est / 60:.3g} min")
+    if linear:
+        raise InputError(f"N = {n} accelerometers: {command} supports at most N = {MAX_DESIGN_N_LINEAR} on its "
+                         "linear-cost path (N = 9999 took 84 s and 1.8 GB for 4 starts here; memory grows with N)",
+                         file=file, key=key)
     raise InputError(f"N = {n} accelerometers: {command} supports at most N = {MAX_DESIGN_N} (one solver start "
                      f"costs about {_T_START_REF:g} s at N = {_N_REF} and grows about as N^3: an estimated {when} "
-                     "per start here)", file=file, key=key)
+                     "per start here; a sphere problem of index terms without constraint rows, under solver auto, takes the "
+                     f"linear-cost path up to N = {MAX_DESIGN_N_LINEAR})", file=file, key=key)
 
 
 def finite_float(value: Any) -> float | None:

@@ -270,6 +270,8 @@ class Mount:
     phrase: ClassVar[str] = ""
     exact_models: ClassVar[tuple[str, ...]] = ()
     enumerated: ClassVar[bool] = False
+    #: the mount's one-piece chart can take the mapped build (cost linear in N) outside its exact models
+    linear_cost: ClassVar[bool] = False
     bound_meaning: ClassVar[str] = ""
     geometry_bound_kind: ClassVar[str] = "the mount's geometry bound"
     size: float
@@ -450,6 +452,8 @@ class Sphere(Mount):
     units: the type-count patterns (:mod:`.model9`), most balanced first, floored by the closed-form bound.
     """
 
+    linear_cost: ClassVar[bool] = True
+
     size: float
     name: ClassVar[str] = "sphere"
     phrase: ClassVar[str] = "the sphere a"
@@ -565,6 +569,8 @@ class SymmetricSphere(Sphere):
     Pieces: every orbit combination holding N sensors (:mod:`.orbits`), most free parameters first;
     under model 9 only the orbit types whose members keep it exact.
     """
+
+    linear_cost: ClassVar[bool] = False  # orbit combinations: many pieces, not the mapped build
 
     group: str = "C1"
 

@@ -144,6 +144,10 @@ def place_labels(ax, anchors, texts: Sequence[str], *, obstacles=None, fixed_box
                 if _overlap(box, placed).sum() == 0:
                     best = (c, box)
                     break
+        if best is None:  # nowhere free of other labels even outside the axes: just above the anchor
+            c = p_anchor[k] + np.array([0.0, h / 2 + point_px + pad_px + 1.0])
+            best = (c, np.array([c[0] - w / 2 - pad_px, c[1] - h / 2 - pad_px, c[0] + w / 2 + pad_px,
+                                 c[1] + h / 2 + pad_px]))
         centres[k] = best[0]
         placed = np.vstack([placed, best[1]])
 

@@ -104,6 +104,9 @@ def _frame_arrows(ax, origin, right: str, up: str, length: float) -> None:
     ax.text(ox, oy + length * 1.08, up, fontsize=7, color="0.3", va="bottom", ha="center")
 
 
+MAX_PART_LABELS = 64  # parts (points) per panel labelled one by one; past it the panel says so
+
+
 def _draw_parts(panel: _Panel, layout, ranks: np.ndarray, arrow_mm: float, scale_mm: float) -> None:
     """Points, axis arrows, towards/away marks and the non-colliding labels of one panel."""
     ax = panel.ax
@@ -137,6 +140,10 @@ def _draw_parts(panel: _Panel, layout, ranks: np.ndarray, arrow_mm: float, scale
                            linewidths=1.2, zorder=5)
         _cover(ax, np.concatenate([panel.xy, np.asarray(tips).reshape(-1, 2)]))
         groups = _groups_2d(panel.xy, 1e-6 * scale_mm)
+        if len(groups) > MAX_PART_LABELS:  # past a few dozen parts a label per part is unreadable
+            ax.text(0.01, 0.01, f"{len(groups)} parts: labels omitted (names in layout.csv)", transform=ax.transAxes,
+                    fontsize=7, color="0.35", ha="left", va="bottom")
+            return
         anchors = np.array([panel.xy[g[0]] for g in groups])
         texts = [group_names([layout.names[panel.idx[k]] for k in g]) for g in groups]
         obstacles = [np.asarray(tips).reshape(-1, 2), panel.ghosts, panel.sites]
