@@ -19,20 +19,20 @@ import numpy as np
 
 from .sphere import SphereParameterisation
 
-__all__ = ["sphere_forward", "sphere_pullback"]
+__all__ = ["sphere_forward", "sphere_pullback", "sphere_forward_t", "sphere_pullback_t"]
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise a . b as a column (P, 1)."""
-    return np.einsum("ij,ij->i", a, b)[:, None]
+    """Column-wise a . b of (3, P) arrays, (P,)."""
+    return np.einsum("ip,ip->p", a, b)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise a x b (P, 3) (numpy.cross's generic broadcasting costs several times more at these sizes)."""
+    """Column-wise a x b of (3, P) arrays (rows contiguous: three products per component, no numpy.cross)."""
     out = np.empty(a.shape)
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    np.subtract(a[1] * b[2], a[2] * b[1], out=out[0])
+    np.subtract(a[2] * b[0], a[0] * b[2], out=out[1])
+    np.subtract(a[0] * b[1], a[1] * b[0], out=out[2])
     return out
 
 
@@ -45,74 +45,98 @@ def _unit_bar(n: np.ndarray, nrm: np.ndarray, nbar: np.ndarray) -> np.ndarray:
     return (nbar - _dot(nbar, n) * n) / nrm
 
 
-def sphere_forward(param: SphereParameterisation, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict]:
-    """X = r / a and U (both (N, 3)) of ``theta`` (n_params,), and the tape :func:`sphere_pullback` needs."""
-    blk = np.asarray(theta, dtype=float).reshape(param.n_points, param.per_point)
-    rhat, nr = _unit(blk[:, 0:3])
+def sphere_forward_t(param: SphereParameterisation, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict]:
+    """The map in the transposed layout the fast kernel uses: X = r / a as (3, P) (one column per unit) and
+    U as (3, m, P) (axis k of unit p in ``U[:, k, p]``; a read-only broadcast for aligned triads), and the
+    tape :func:`sphere_pullback_t` needs. Rows are contiguous, so every operation is one pass over P."""
+    npts, pp = param.n_points, param.per_point
+    b = np.ascontiguousarray(np.asarray(theta, dtype=float).reshape(npts, pp).T)  # (per_point, P)
+    rhat, nr = _unit(b[0:3])
     tape: dict = {"rhat": rhat, "nr": nr}
     units, axes = param.units, param.axes
     if units == "triaxial" and axes == "aligned":
-        ax = [np.broadcast_to(np.eye(3)[j], rhat.shape) for j in range(3)]
+        uu = np.broadcast_to(np.eye(3)[:, :, None], (3, 3, npts))
     elif axes == "tangent":  # single or dual tangent: u from y0 projected on the tangent plane
-        y0 = blk[:, 3:6]
+        y0 = b[3:6]
         d = _dot(y0, rhat)
         u, nt = _unit(y0 - d * rhat)
         tape.update(y0=y0, d=d, u=u, nt=nt)
-        ax = [u] if units == "single" else [u, _cross(rhat, u)]
+        if units == "single":
+            uu = u[:, None, :]
+        else:
+            uu = np.empty((3, 2, npts))
+            uu[:, 0] = u
+            uu[:, 1] = _cross(rhat, u)
     elif units == "single":  # free single axis
-        u, n0 = _unit(blk[:, 3:6])
+        u, n0 = _unit(b[3:6])
         tape.update(u=u, n0=n0)
-        ax = [u]
+        uu = u[:, None, :]
     else:  # dual free or triaxial free: Gram-Schmidt of (y0, y1)
-        u, n0 = _unit(blk[:, 3:6])
-        y1 = blk[:, 6:9]
+        u, n0 = _unit(b[3:6])
+        y1 = b[6:9]
         d = _dot(y1, u)
         v, nt = _unit(y1 - d * u)
         tape.update(u=u, n0=n0, y1=y1, d=d, v=v, nt=nt)
-        ax = [u, v] if units == "dual" else [u, v, _cross(u, v)]
-    if len(ax) == 1:
-        return rhat, ax[0], tape
-    x = np.repeat(rhat, len(ax), axis=0)
-    uu = np.stack(ax, axis=1).reshape(-1, 3)
-    return x, uu, tape
+        uu = np.empty((3, 3 if units == "triaxial" else 2, npts))
+        uu[:, 0] = u
+        uu[:, 1] = v
+        if units == "triaxial":
+            uu[:, 2] = _cross(u, v)
+    return rhat, uu, tape
 
 
-def sphere_pullback(param: SphereParameterisation, tape: dict, xbar: np.ndarray, ubar: np.ndarray) -> np.ndarray:
-    """dF/dtheta (n_params,) from dF/dX and dF/dU (both (N, 3)) at the point of ``tape``."""
-    npts, m = param.n_points, param.unit_size
+def sphere_pullback_t(param: SphereParameterisation, tape: dict, xbar: np.ndarray, ubar: np.ndarray) -> np.ndarray:
+    """dF/dtheta (n_params,) from dF/dX (3, P) and dF/dU (3, m, P) (:func:`sphere_forward_t`'s layout)."""
+    npts = param.n_points
     rhat = tape["rhat"]
-    rbar = xbar if m == 1 else xbar.reshape(npts, m, 3).sum(axis=1)
-    ab = ubar.reshape(npts, m, 3)
-    out = np.empty((npts, param.per_point))
+    rbar = xbar
+    out = np.empty((param.per_point, npts))
     units, axes = param.units, param.axes
     if units == "triaxial" and axes == "aligned":
         pass
     elif axes == "tangent":
         u, y0, d = tape["u"], tape["y0"], tape["d"]
-        ub = ab[:, 0].copy()
+        ub = ubar[:, 0]
         if units == "dual":  # v = rhat x u
-            vb = ab[:, 1]
+            vb = ubar[:, 1]
             rbar = rbar + _cross(u, vb)
-            ub += _cross(vb, rhat)
+            ub = ub + _cross(vb, rhat)
         tb = _unit_bar(u, tape["nt"], ub)  # t = y0 - (y0 . r) r
         tr = _dot(tb, rhat)
-        out[:, 3:6] = tb - tr * rhat
+        out[3:6] = tb - tr * rhat
         rbar = rbar - d * tb - tr * y0
     elif units == "single":
-        out[:, 3:6] = _unit_bar(tape["u"], tape["n0"], ab[:, 0])
+        out[3:6] = _unit_bar(tape["u"], tape["n0"], ubar[:, 0])
     else:
         u, v, y1, d = tape["u"], tape["v"], tape["y1"], tape["d"]
-        ub = ab[:, 0].copy()
-        vb = ab[:, 1].copy()
+        ub = ubar[:, 0]
+        vb = ubar[:, 1]
         if units == "triaxial":  # e3 = u x v
-            wb = ab[:, 2]
-            ub += _cross(v, wb)
-            vb += _cross(wb, u)
+            wb = ubar[:, 2]
+            ub = ub + _cross(v, wb)
+            vb = vb + _cross(wb, u)
         tb = _unit_bar(v, tape["nt"], vb)  # t = y1 - (y1 . u) u
         tu = _dot(tb, u)
-        out[:, 6:9] = tb - tu * u
-        ub += -d * tb - tu * y1
-        out[:, 3:6] = _unit_bar(u, tape["n0"], ub)
-    out[:, 0:3] = _unit_bar(rhat, tape["nr"], rbar)
-    return out.ravel()
+        out[6:9] = tb - tu * u
+        ub = ub - d * tb - tu * y1
+        out[3:6] = _unit_bar(u, tape["n0"], ub)
+    out[0:3] = _unit_bar(rhat, tape["nr"], rbar)
+    return out.T.ravel()
 
+
+def sphere_forward(param: SphereParameterisation, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict]:
+    """X = r / a and U (both (N, 3), sensor i = unit i // m, axis i % m) of ``theta`` (n_params,), and the
+    tape :func:`sphere_pullback` needs (:func:`sphere_forward_t` rearranged)."""
+    rhat, uu, tape = sphere_forward_t(param, theta)
+    m = uu.shape[1]
+    x = np.repeat(rhat.T, m, axis=0)
+    u = np.ascontiguousarray(np.transpose(uu, (2, 1, 0)).reshape(-1, 3))
+    return x, u, tape
+
+
+def sphere_pullback(param: SphereParameterisation, tape: dict, xbar: np.ndarray, ubar: np.ndarray) -> np.ndarray:
+    """dF/dtheta (n_params,) from dF/dX and dF/dU (both (N, 3), :func:`sphere_forward`'s order)."""
+    npts, m = param.n_points, param.unit_size
+    xb = np.ascontiguousarray(np.asarray(xbar, dtype=float).reshape(npts, m, 3).sum(axis=1).T)
+    ub = np.ascontiguousarray(np.transpose(np.asarray(ubar, dtype=float).reshape(npts, m, 3), (2, 1, 0)))
+    return sphere_pullback_t(param, tape, xb, ub)
