@@ -401,20 +401,23 @@ class IndexKernel:
     weight_terms: tuple  # for each weight parameter p_i, the index (0, 1, 2) of its term
 
     def value_grad(self, theta, p) -> tuple[float, np.ndarray]:
-        from .geometry.sphere_kernel import sphere_forward, sphere_pullback
+        from .geometry.sphere_kernel import sphere_forward_t, sphere_pullback_t
 
         w = np.array(self.fixed, dtype=float)
-        p = np.asarray(p, dtype=float).ravel()
-        for i, t in enumerate(self.weight_terms):
-            w[t] += p[i]
-        x, u, tape = sphere_forward(self.param, theta)
-        h = kernel.observation_columns(x, u, self.model)
+        if self.weight_terms:
+            p = np.asarray(p, dtype=float).ravel()
+            for i, t in enumerate(self.weight_terms):
+                w[t] += p[i]
+        x, u, tape = sphere_forward_t(self.param, theta)  # (3, P), (3, m, P): contiguous rows
+        a = kernel.bilinear_column_map(self.model)  # H = Z A, Z = [u, vec(x u^T)]
+        ht = a.T @ kernel.bilinear_features_t(x, u)  # H^T (k, N)
         try:
-            _, f, wm = kernel.index_traces_grad(h.T @ h, w)
+            _, f, wm = kernel.index_traces_grad(ht @ ht.T, w)
         except np.linalg.LinAlgError:
             return math.nan, np.full(self.param.n_params, math.nan)
-        xbar, ubar = kernel.observation_columns_vjp(x, u, self.model, 2.0 * (h @ wm))
-        return f, sphere_pullback(self.param, tape, xbar, ubar)
+        zbar = (2.0 * (a @ wm)) @ ht  # dF/dZ^T = A dF/dH^T, dF/dH = 2 H dF/dM
+        xbar, ubar = kernel.bilinear_features_vjp_t(x, u, zbar)
+        return f, sphere_pullback_t(self.param, tape, xbar, ubar)
 
 
 @functools.lru_cache(maxsize=64)

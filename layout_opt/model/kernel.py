@@ -22,6 +22,7 @@ The model's nuisance columns are data (:attr:`ModelSpec.rate_columns`), not bran
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -50,6 +51,9 @@ __all__ = [
     "information_upper",
     "information_from_upper",
     "observation_columns_vjp",
+    "bilinear_column_map",
+    "bilinear_features_t",
+    "bilinear_features_vjp_t",
     "index_traces_grad",
 ]
 
@@ -372,6 +376,61 @@ def observation_columns_vjp(x: np.ndarray, u: np.ndarray, model: str, hbar: np.n
             ubar[:, k] += q * x[:, j]
             xbar[:, k] += q * u[:, j]
             xbar[:, j] += q * u[:, k]
+    return xbar, ubar
+
+
+@functools.lru_cache(maxsize=8)
+def bilinear_column_map(model: str) -> np.ndarray:
+    """A (12, k) with H = Z A for Z = [u, vec(x u^T)] (row i: u_i, then x_a u_b at column 3 + 3 a + b).
+
+    Every column of H is linear in u or bilinear in (x, u): u_j; (x x u)_c = x_a u_b - x_b u_a;
+    u_j x_j - u.x = -(sum over l != j of x_l u_l); u_j x_k + u_k x_j. Entries 0 and +-1 only. Read-only.
+    """
+    spec = model_spec(model)
+    cols = []
+    for j in range(3):  # u
+        c = np.zeros(12)
+        c[j] = 1.0
+        cols.append(c)
+    for a, b in ((1, 2), (2, 0), (0, 1)):  # x x u
+        c = np.zeros(12)
+        c[3 + 3 * a + b], c[3 + 3 * b + a] = 1.0, -1.0
+        cols.append(c)
+    rate = []
+    for j in range(3):  # u_j x_j - u.x
+        c = np.zeros(12)
+        for m in range(3):
+            if m != j:
+                c[3 + 4 * m] = -1.0
+        rate.append(c)
+    for j, k in PAIRS:  # u_j x_k + u_k x_j
+        c = np.zeros(12)
+        c[3 + 3 * k + j] = c[3 + 3 * j + k] = 1.0
+        rate.append(c)
+    cols += [rate[i] for i in spec.rate_columns]
+    out = np.array(cols).T.copy()
+    out.setflags(write=False)
+    return out
+
+
+def bilinear_features_t(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Z^T (12, m P) of :func:`bilinear_column_map` from X (3, P) and U (3, m, P), column k P + p for axis k of
+    unit p (whose position is X[:, p]); H^T = A^T Z^T."""
+    m, npts = u.shape[1], u.shape[2]
+    z = np.empty((12, m, npts))
+    z[:3] = u
+    np.multiply(x[:, None, None, :], u[None], out=z[3:].reshape(3, 3, m, npts))
+    return z.reshape(12, m * npts)
+
+
+def bilinear_features_vjp_t(x: np.ndarray, u: np.ndarray, zbar: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(dF/dX (3, P), dF/dU (3, m, P)) from dF/dZ^T (12, m P) of :func:`bilinear_features_t`:
+    with Z_ab = x_a u_b, xbar_a = sum_(k, b) zbar_ab u_b and ubar_b = zbar_b + sum_a zbar_ab x_a."""
+    m, npts = u.shape[1], u.shape[2]
+    zb = zbar.reshape(12, m, npts)
+    zq = zb[3:].reshape(3, 3, m, npts)
+    xbar = np.einsum("abkp,bkp->ap", zq, u)
+    ubar = zb[:3] + np.einsum("abkp,ap->bkp", zq, x)
     return xbar, ubar
 
 
