@@ -455,27 +455,51 @@ def index_traces_grad(m: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, f
     Raises numpy.linalg.LinAlgError where S or M_qq is singular.
     """
     k = m.shape[0]
+    m = np.asarray(m, dtype=float)
     if k > 6:
-        kq = np.linalg.solve(m[6:, 6:], m[6:, :6]).T  # K = M_1q M_qq^-1 (M_qq symmetric)
+        kq = _solve(m[6:, 6:], m[6:, :6]).T  # K = M_1q M_qq^-1 (M_qq symmetric)
         s = m[:6, :6] - kq @ m[6:, :6]
     else:
         s = m
     s = 0.5 * (s + s.T)
-    ff = np.linalg.inv(s[:3, :3])
-    aa = np.linalg.inv(s[3:, 3:])
-    si = np.linalg.inv(s)
-    tr = np.array([np.trace(ff), np.trace(aa), np.trace(si)])
+    ff = _solve(s[:3, :3], _EYE3)
+    aa = _solve(s[3:, 3:], _EYE3)
+    si = _solve(s, _EYE6)
+    tr = np.array([ff.trace(), aa.trace(), si.trace()])
     g = -weights[2] * (si @ si) if weights[2] else np.zeros((6, 6))
     if weights[0]:
         g[:3, :3] -= weights[0] * (ff @ ff)
     if weights[1]:
         g[3:, 3:] -= weights[1] * (aa @ aa)
-    if k > 6:
-        z = np.vstack([np.eye(6), -kq.T])
-        w = z @ g @ z.T
+    if k > 6:  # Z G Z^T with Z = [I_6; -K^T]: [[G, -G K], [-K^T G, K^T G K]]
+        gk = g @ kq
+        w = np.empty((k, k))
+        w[:6, :6] = g
+        w[:6, 6:] = -gk
+        w[6:, :6] = -gk.T
+        w[6:, 6:] = kq.T @ gk
     else:
         w = g
     return tr, float(weights @ tr), w
+
+
+_EYE3 = np.eye(3)
+_EYE6 = np.eye(6)
+_DGESV = None
+
+
+def _solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a^-1 b by LAPACK gesv, the routine of numpy.linalg.solve / inv (the same numbers) without numpy.linalg's
+    per-call wrapping, which costs several times the 6 x 6 solve itself. Singular a: numpy.linalg.LinAlgError."""
+    global _DGESV
+    if _DGESV is None:  # imported on first use: the CLI's start-up never pays for scipy.linalg
+        from scipy.linalg.lapack import dgesv as _DGESV
+    _, _, x, info = _DGESV(a, b)
+    if info > 0:
+        raise np.linalg.LinAlgError("Singular matrix")
+    if info < 0:  # pragma: no cover - a malformed argument
+        raise ValueError(f"dgesv: illegal argument {-info}")
+    return x
 
 
 def index_traces(s) -> dict[str, Any]:
