@@ -51,9 +51,14 @@ def sphere_forward_t(param: SphereParameterisation, theta: np.ndarray) -> tuple[
     tape :func:`sphere_pullback_t` needs. Rows are contiguous, so every operation is one pass over P."""
     npts, pp = param.n_points, param.per_point
     b = np.ascontiguousarray(np.asarray(theta, dtype=float).reshape(npts, pp).T)  # (per_point, P)
+    units, axes = param.units, param.axes
+    if units == "single" and axes == "free":  # (r, y0) -> (r / |r|, y0 / |y0|): both in one pass
+        pair = b.reshape(2, 3, npts)
+        nrm = np.sqrt(np.einsum("kip,kip->kp", pair, pair))  # (2, P)
+        unit = pair / nrm[:, None]
+        return unit[0], unit[1][:, None, :], {"rhat": unit[0], "pair": unit, "pair_norm": nrm}
     rhat, nr = _unit(b[0:3])
     tape: dict = {"rhat": rhat, "nr": nr}
-    units, axes = param.units, param.axes
     if units == "triaxial" and axes == "aligned":
         uu = np.broadcast_to(np.eye(3)[:, :, None], (3, 3, npts))
     elif axes == "tangent":  # single or dual tangent: u from y0 projected on the tangent plane
@@ -88,6 +93,14 @@ def sphere_forward_t(param: SphereParameterisation, theta: np.ndarray) -> tuple[
 def sphere_pullback_t(param: SphereParameterisation, tape: dict, xbar: np.ndarray, ubar: np.ndarray) -> np.ndarray:
     """dF/dtheta (n_params,) from dF/dX (3, P) and dF/dU (3, m, P) (:func:`sphere_forward_t`'s layout)."""
     npts = param.n_points
+    if "pair" in tape:  # single free axes: n = a / |a| on both vectors, abar = (nbar - (nbar . n) n) / |a|
+        unit, nrm = tape["pair"], tape["pair_norm"]
+        nbar = np.empty((2, 3, npts))
+        nbar[0] = xbar
+        nbar[1] = ubar[:, 0]
+        nbar -= np.einsum("kip,kip->kp", nbar, unit)[:, None] * unit
+        nbar /= nrm[:, None]
+        return nbar.reshape(6, npts).T.ravel()
     rhat = tape["rhat"]
     rbar = xbar
     out = np.empty((param.per_point, npts))
