@@ -412,7 +412,7 @@ class IndexKernel:
         a = kernel.bilinear_column_map(self.model)  # H = Z A, Z = [u, vec(x u^T)]
         ht = a.T @ kernel.bilinear_features_t(x, u)  # H^T (k, N)
         try:
-            _, f, wm = kernel.index_traces_grad(ht @ ht.T, w)
+            _, f, wm = kernel.index_traces_grad(ht @ ht.T, w, traces=False)
         except np.linalg.LinAlgError:
             return math.nan, np.full(self.param.n_params, math.nan)
         zbar = (2.0 * (a @ wm)) @ ht  # dF/dZ^T = A dF/dH^T, dF/dH = 2 H dF/dM

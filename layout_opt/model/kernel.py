@@ -434,7 +434,7 @@ def bilinear_features_vjp_t(x: np.ndarray, u: np.ndarray, zbar: np.ndarray) -> t
     return xbar, ubar
 
 
-def index_traces_grad(m: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
+def index_traces_grad(m: np.ndarray, weights: np.ndarray, *, traces: bool = True) -> tuple[np.ndarray, float, np.ndarray]:
     """The three squared indices of H^T H = M (k x k) and the gradient of sum_c w_c T_c with respect to M.
 
     S = M_11 - M_1q M_qq^-1 M_q1 (6 x 6, the same Schur complement as the CasADi path), T = (tr (S_ff)^-1,
@@ -447,6 +447,9 @@ def index_traces_grad(m: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, f
     m : (k, k) array
     weights : (3,) array
         w_c of (p_gdop, w_gdop, gdop).
+    traces : bool
+        False: a block whose weight is 0 is not inverted (its trace is returned as nan; F and dF/dM are the
+        same numbers, as the term enters with weight 0).
 
     Returns
     -------
@@ -462,10 +465,13 @@ def index_traces_grad(m: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, f
     else:
         s = m
     s = 0.5 * (s + s.T)
-    ff = _solve(s[:3, :3], _EYE3)
-    aa = _solve(s[3:, 3:], _EYE3)
+    ff = _solve(s[:3, :3], _EYE3) if traces or weights[0] else None
+    aa = _solve(s[3:, 3:], _EYE3) if traces or weights[1] else None
     si = _solve(s, _EYE6)
-    tr = np.array([ff.trace(), aa.trace(), si.trace()])
+    tr = np.array([0.0 if ff is None else ff.trace(), 0.0 if aa is None else aa.trace(), si.trace()])
+    f = float(weights @ tr)
+    if not traces:
+        tr[[ff is None, aa is None, False]] = np.nan
     g = -weights[2] * (si @ si) if weights[2] else np.zeros((6, 6))
     if weights[0]:
         g[:3, :3] -= weights[0] * (ff @ ff)
@@ -480,7 +486,7 @@ def index_traces_grad(m: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, f
         w[6:, 6:] = kq.T @ gk
     else:
         w = g
-    return tr, float(weights @ tr), w
+    return tr, f, w
 
 
 _EYE3 = np.eye(3)
