@@ -391,9 +391,12 @@ def mapped_index_traces(param, model: str, theta) -> dict[str, Any]:
 @dataclass(frozen=True)
 class IndexKernel:
     """Objective sum_c w_c T_c (+ sum_i p_i T_i) of the index traces on the sphere, value and exact gradient in
-    numpy: the map and its pull-back (:mod:`layout_opt.geometry.sphere_kernel`), H (N x k), M = H^T H,
-    :func:`layout_opt.model.kernel.index_traces_grad`, dF/dH = 2 H dF/dM,
-    :func:`layout_opt.model.kernel.observation_columns_vjp`. O(N k^2) per call, no symbolic graph."""
+    numpy: the map and its pull-back in the transposed layout (:func:`layout_opt.geometry.sphere_kernel.
+    sphere_forward_t`, X (3, P), U (3, m, P), contiguous rows), H^T = A^T Z^T with Z = [u, vec(x u^T)]
+    (:func:`layout_opt.model.kernel.bilinear_column_map`, entries 0 and +-1), M = H^T H,
+    :func:`layout_opt.model.kernel.index_traces_grad`, dF/dH = 2 H dF/dM so dF/dZ^T = 2 A dF/dM H^T (one
+    matmul), :func:`layout_opt.model.kernel.bilinear_features_vjp_t`. O(N k^2) per call in about 30 array
+    operations whatever the model, no symbolic graph."""
 
     param: Any
     model: str

@@ -149,3 +149,56 @@ def test_default_build_choice_by_size():
     assert not mapped_supported(small, ["sensitivity"], {})
     with pytest.raises(ValueError, match="mapped build"):
         compile_problem(small, "6", (("gdop", 1.0),), (("isolable", (30.0, 0.1)),), mapped=True)
+
+
+@pytest.mark.parametrize("model", ["6", "9", "11", "12"])
+def test_bilinear_features_reproduce_observation_columns_and_their_vjp(model):
+    """H^T = A^T Z^T equals observation_columns (1e-14), and the features' VJP equals observation_columns_vjp
+    pulled through dF/dZ^T = A dF/dH^T; a VJP with x and u swapped is rejected by the same check."""
+    rng = np.random.default_rng(7)
+    p, m = 10, 2
+    x, u = rng.standard_normal((3, p)), rng.standard_normal((3, m, p))
+    xs = np.repeat(x.T, m, axis=0)  # sensor order of the (N, 3) arrays: unit-major
+    us = np.transpose(u, (2, 1, 0)).reshape(-1, 3)
+    a = kernel.bilinear_column_map(model)
+    ht = a.T @ kernel.bilinear_features_t(x, u)  # columns ordered k P + p
+    h = kernel.observation_columns(xs, us, model)
+    order = np.arange(m * p).reshape(m, p).T.ravel()  # column of sensor (p, k) in ht
+    assert _rel(ht[:, order].T, h) <= 1e-14
+    hbar = rng.standard_normal(h.shape)
+    xb_ref, ub_ref = kernel.observation_columns_vjp(xs, us, model, hbar)
+    hbar_t = np.empty_like(ht)
+    hbar_t[:, order] = hbar.T
+    xb, ub = kernel.bilinear_features_vjp_t(x, u, a @ hbar_t)
+    assert _rel(xb, xb_ref.reshape(p, m, 3).sum(axis=1).T) <= 1e-13
+    assert _rel(np.transpose(ub, (2, 1, 0)).reshape(-1, 3), ub_ref) <= 1e-13
+    bad_x, _ = kernel.bilinear_features_vjp_t(x, u, (a @ hbar_t)[[0, 1, 2] + [3 + 3 * (i % 3) + i // 3
+                                                                                 for i in range(9)]])
+    assert _rel(bad_x, xb_ref.reshape(p, m, 3).sum(axis=1).T) > 1e-3
+
+
+def test_index_traces_grad_without_traces_and_singular():
+    """traces=False: the same F and dF/dM bit for bit, nan for the blocks not inverted; singular M raises."""
+    rng = np.random.default_rng(3)
+    h = rng.standard_normal((30, 12))
+    for w in (np.array([0.0, 0.0, 1.0]), np.array([0.3, 0.0, 1.0]), np.array([0.0, 0.4, 0.0])):
+        tr, f, wm = kernel.index_traces_grad(h.T @ h, w)
+        tr2, f2, wm2 = kernel.index_traces_grad(h.T @ h, w, traces=False)
+        assert f2 == f and np.array_equal(wm2, wm)
+        assert np.array_equal(np.isnan(tr2), np.array([w[0] == 0, w[1] == 0, False]))
+        assert np.array_equal(tr2[~np.isnan(tr2)], tr[~np.isnan(tr2)])
+    sing = h.copy()
+    sing[:, 7] = 0.0  # an exactly zero pivot, where numpy.linalg.inv raises too
+    with pytest.raises(np.linalg.LinAlgError):
+        np.linalg.inv(sing.T @ sing)
+    with pytest.raises(np.linalg.LinAlgError):
+        kernel.index_traces_grad(sing.T @ sing, np.array([0.0, 0.0, 1.0]))
+
+
+def test_index_kernel_singular_layout_is_nan():
+    """All axes parallel (rank-deficient H): the kernel returns nan, as before, not an exception."""
+    param = SphereParameterisation(12, 0.035, "single", "free")
+    th = param.random(np.random.default_rng(1)).reshape(12, 6)
+    th[:, 3:6] = [0.0, 0.0, 1.0]
+    f, g = IndexKernel(param, "6", (0.0, 0.0, 1.0), ()).value_grad(th.ravel(), [])
+    assert np.isnan(f) and np.all(np.isnan(g))

@@ -9,6 +9,11 @@ its three operations::
     t = y - (y . w) w           ybar = tbar - (tbar . w) w,   wbar = -(y . w) tbar - (tbar . w) y
     c = a x b                   abar = b x cbar,              bbar = cbar x a
 
+Layout: :func:`sphere_forward_t` / :func:`sphere_pullback_t` hold the units in columns (X (3, P), U (3, m, P)),
+so every row operation runs over one contiguous row of P numbers (row-wise (P, 3) slices are strided and cost
+several times more at N = 768); single free axes normalise (r, y0) together, one pass each way.
+:func:`sphere_forward` / :func:`sphere_pullback` give the (N, 3) arrays of ``SphereParameterisation.arrays``.
+
 The fast objective kernel of :mod:`layout_opt.symbolic` uses it at large N; a test compares the map with
 ``SphereParameterisation.arrays`` and the pull-back with finite differences and with CasADi.
 """

@@ -434,7 +434,8 @@ def bilinear_features_vjp_t(x: np.ndarray, u: np.ndarray, zbar: np.ndarray) -> t
     return xbar, ubar
 
 
-def index_traces_grad(m: np.ndarray, weights: np.ndarray, *, traces: bool = True) -> tuple[np.ndarray, float, np.ndarray]:
+def index_traces_grad(m: np.ndarray, weights: np.ndarray, *,
+                      traces: bool = True) -> tuple[np.ndarray, float, np.ndarray]:
     """The three squared indices of H^T H = M (k x k) and the gradient of sum_c w_c T_c with respect to M.
 
     S = M_11 - M_1q M_qq^-1 M_q1 (6 x 6, the same Schur complement as the CasADi path), T = (tr (S_ff)^-1,
