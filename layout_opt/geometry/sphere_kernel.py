@@ -59,7 +59,7 @@ def sphere_forward_t(param: SphereParameterisation, theta: np.ndarray) -> tuple[
     units, axes = param.units, param.axes
     if units == "single" and axes == "free":  # (r, y0) -> (r / |r|, y0 / |y0|): both in one pass
         pair = b.reshape(2, 3, npts)
-        nrm = np.sqrt(np.einsum("kip,kip->kp", pair, pair))  # (2, P)
+        nrm = np.sqrt((pair * pair).sum(axis=1))  # (2, P) (einsum costs more on this shape)
         unit = pair / nrm[:, None]
         return unit[0], unit[1][:, None, :], {"rhat": unit[0], "pair": unit, "pair_norm": nrm}
     rhat, nr = _unit(b[0:3])
@@ -103,7 +103,7 @@ def sphere_pullback_t(param: SphereParameterisation, tape: dict, xbar: np.ndarra
         nbar = np.empty((2, 3, npts))
         nbar[0] = xbar
         nbar[1] = ubar[:, 0]
-        nbar -= np.einsum("kip,kip->kp", nbar, unit)[:, None] * unit
+        nbar -= (nbar * unit).sum(axis=1)[:, None] * unit
         nbar /= nrm[:, None]
         return nbar.reshape(6, npts).T.ravel()
     rhat = tape["rhat"]

@@ -471,8 +471,10 @@ def index_traces_grad(m: np.ndarray, weights: np.ndarray, *,
     si = _solve(s, _EYE6)
     tr = np.array([0.0 if ff is None else ff.trace(), 0.0 if aa is None else aa.trace(), si.trace()])
     f = float(weights @ tr)
-    if not traces:
-        tr[[ff is None, aa is None, False]] = np.nan
+    if ff is None:
+        tr[0] = np.nan
+    if aa is None:
+        tr[1] = np.nan
     g = -weights[2] * (si @ si) if weights[2] else np.zeros((6, 6))
     if weights[0]:
         g[:3, :3] -= weights[0] * (ff @ ff)
