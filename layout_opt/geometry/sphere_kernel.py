@@ -104,11 +104,13 @@ def sphere_pullback_t(param: SphereParameterisation, tape: dict, xbar: np.ndarra
         nbar[0] = xbar
         nbar[1] = ubar[:, 0]
         nbar -= (nbar * unit).sum(axis=1)[:, None] * unit
-        nbar /= nrm[:, None]
-        return nbar.reshape(6, npts).T.ravel()
+        res = np.empty((npts, 6))  # written through its transpose: no copy back to theta's order
+        np.divide(nbar, nrm[:, None], out=res.T.reshape(2, 3, npts))
+        return res.ravel()
     rhat = tape["rhat"]
     rbar = xbar
-    out = np.empty((param.per_point, npts))
+    res = np.empty((npts, param.per_point))
+    out = res.T  # (per_point, P) view of theta's order
     units, axes = param.units, param.axes
     if units == "triaxial" and axes == "aligned":
         pass
@@ -139,7 +141,7 @@ def sphere_pullback_t(param: SphereParameterisation, tape: dict, xbar: np.ndarra
         ub = ub - d * tb - tu * y1
         out[3:6] = _unit_bar(u, tape["n0"], ub)
     out[0:3] = _unit_bar(rhat, tape["nr"], rbar)
-    return out.T.ravel()
+    return res.ravel()
 
 
 def sphere_forward(param: SphereParameterisation, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict]:
