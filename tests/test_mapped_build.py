@@ -151,12 +151,13 @@ def test_default_build_choice_by_size():
         compile_problem(small, "6", (("gdop", 1.0),), (("isolable", (30.0, 0.1)),), mapped=True)
 
 
+@pytest.mark.parametrize("m", [1, 2])
 @pytest.mark.parametrize("model", ["6", "9", "11", "12"])
-def test_bilinear_features_reproduce_observation_columns_and_their_vjp(model):
+def test_bilinear_features_reproduce_observation_columns_and_their_vjp(model, m):
     """H^T = A^T Z^T equals observation_columns (1e-14), and the features' VJP equals observation_columns_vjp
     pulled through dF/dZ^T = A dF/dH^T; a VJP with x and u swapped is rejected by the same check."""
     rng = np.random.default_rng(7)
-    p, m = 10, 2
+    p = 10
     x, u = rng.standard_normal((3, p)), rng.standard_normal((3, m, p))
     xs = np.repeat(x.T, m, axis=0)  # sensor order of the (N, 3) arrays: unit-major
     us = np.transpose(u, (2, 1, 0)).reshape(-1, 3)

@@ -429,6 +429,11 @@ def bilinear_features_vjp_t(x: np.ndarray, u: np.ndarray, zbar: np.ndarray) -> t
     m, npts = u.shape[1], u.shape[2]
     zb = zbar.reshape(12, m, npts)
     zq = zb[3:].reshape(3, 3, m, npts)
+    if m == 1:  # one axis per unit: three-index contractions (einsum's four-index loop costs twice as much)
+        zq3, u3 = zq.reshape(3, 3, npts), u.reshape(3, npts)
+        xbar = np.einsum("abp,bp->ap", zq3, u3)
+        ubar = (zb[:3].reshape(3, npts) + np.einsum("abp,ap->bp", zq3, x)).reshape(3, 1, npts)
+        return xbar, ubar
     xbar = np.einsum("abkp,bkp->ap", zq, u)
     ubar = zb[:3] + np.einsum("abkp,ap->bkp", zq, x)
     return xbar, ubar
