@@ -22,6 +22,7 @@ The model's nuisance columns are data (:attr:`ModelSpec.rate_columns`), not bran
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -50,6 +51,9 @@ __all__ = [
     "information_upper",
     "information_from_upper",
     "observation_columns_vjp",
+    "bilinear_column_map",
+    "bilinear_features_t",
+    "bilinear_features_vjp_t",
     "index_traces_grad",
 ]
 
@@ -375,7 +379,68 @@ def observation_columns_vjp(x: np.ndarray, u: np.ndarray, model: str, hbar: np.n
     return xbar, ubar
 
 
-def index_traces_grad(m: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
+@functools.lru_cache(maxsize=8)
+def bilinear_column_map(model: str) -> np.ndarray:
+    """A (12, k) with H = Z A for Z = [u, vec(x u^T)] (row i: u_i, then x_a u_b at column 3 + 3 a + b).
+
+    Every column of H is linear in u or bilinear in (x, u): u_j; (x x u)_c = x_a u_b - x_b u_a;
+    u_j x_j - u.x = -(sum over l != j of x_l u_l); u_j x_k + u_k x_j. Entries 0 and +-1 only. Read-only.
+    """
+    spec = model_spec(model)
+    cols = []
+    for j in range(3):  # u
+        c = np.zeros(12)
+        c[j] = 1.0
+        cols.append(c)
+    for a, b in ((1, 2), (2, 0), (0, 1)):  # x x u
+        c = np.zeros(12)
+        c[3 + 3 * a + b], c[3 + 3 * b + a] = 1.0, -1.0
+        cols.append(c)
+    rate = []
+    for j in range(3):  # u_j x_j - u.x
+        c = np.zeros(12)
+        for m in range(3):
+            if m != j:
+                c[3 + 4 * m] = -1.0
+        rate.append(c)
+    for j, k in PAIRS:  # u_j x_k + u_k x_j
+        c = np.zeros(12)
+        c[3 + 3 * k + j] = c[3 + 3 * j + k] = 1.0
+        rate.append(c)
+    cols += [rate[i] for i in spec.rate_columns]
+    out = np.array(cols).T.copy()
+    out.setflags(write=False)
+    return out
+
+
+def bilinear_features_t(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Z^T (12, m P) of :func:`bilinear_column_map` from X (3, P) and U (3, m, P), column k P + p for axis k of
+    unit p (whose position is X[:, p]); H^T = A^T Z^T."""
+    m, npts = u.shape[1], u.shape[2]
+    z = np.empty((12, m, npts))
+    z[:3] = u
+    np.multiply(x[:, None, None, :], u[None], out=z[3:].reshape(3, 3, m, npts))
+    return z.reshape(12, m * npts)
+
+
+def bilinear_features_vjp_t(x: np.ndarray, u: np.ndarray, zbar: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(dF/dX (3, P), dF/dU (3, m, P)) from dF/dZ^T (12, m P) of :func:`bilinear_features_t`:
+    with Z_ab = x_a u_b, xbar_a = sum_(k, b) zbar_ab u_b and ubar_b = zbar_b + sum_a zbar_ab x_a."""
+    m, npts = u.shape[1], u.shape[2]
+    zb = zbar.reshape(12, m, npts)
+    zq = zb[3:].reshape(3, 3, m, npts)
+    if m == 1:  # one axis per unit: three-index contractions (einsum's four-index loop costs twice as much)
+        zq3, u3 = zq.reshape(3, 3, npts), u.reshape(3, npts)
+        xbar = np.einsum("abp,bp->ap", zq3, u3)
+        ubar = (zb[:3].reshape(3, npts) + np.einsum("abp,ap->bp", zq3, x)).reshape(3, 1, npts)
+        return xbar, ubar
+    xbar = np.einsum("abkp,bkp->ap", zq, u)
+    ubar = zb[:3] + np.einsum("abkp,ap->bkp", zq, x)
+    return xbar, ubar
+
+
+def index_traces_grad(m: np.ndarray, weights: np.ndarray, *,
+                      traces: bool = True) -> tuple[np.ndarray, float, np.ndarray]:
     """The three squared indices of H^T H = M (k x k) and the gradient of sum_c w_c T_c with respect to M.
 
     S = M_11 - M_1q M_qq^-1 M_q1 (6 x 6, the same Schur complement as the CasADi path), T = (tr (S_ff)^-1,
@@ -388,6 +453,9 @@ def index_traces_grad(m: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, f
     m : (k, k) array
     weights : (3,) array
         w_c of (p_gdop, w_gdop, gdop).
+    traces : bool
+        False: a block whose weight is 0 is not inverted (its trace is returned as nan; F and dF/dM are the
+        same numbers, as the term enters with weight 0).
 
     Returns
     -------
@@ -396,27 +464,56 @@ def index_traces_grad(m: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, f
     Raises numpy.linalg.LinAlgError where S or M_qq is singular.
     """
     k = m.shape[0]
+    m = np.asarray(m, dtype=float)
     if k > 6:
-        kq = np.linalg.solve(m[6:, 6:], m[6:, :6]).T  # K = M_1q M_qq^-1 (M_qq symmetric)
+        kq = _solve(m[6:, 6:], m[6:, :6]).T  # K = M_1q M_qq^-1 (M_qq symmetric)
         s = m[:6, :6] - kq @ m[6:, :6]
     else:
         s = m
     s = 0.5 * (s + s.T)
-    ff = np.linalg.inv(s[:3, :3])
-    aa = np.linalg.inv(s[3:, 3:])
-    si = np.linalg.inv(s)
-    tr = np.array([np.trace(ff), np.trace(aa), np.trace(si)])
+    ff = _solve(s[:3, :3], _EYE3) if traces or weights[0] else None
+    aa = _solve(s[3:, 3:], _EYE3) if traces or weights[1] else None
+    si = _solve(s, _EYE6)
+    tr = np.array([0.0 if ff is None else ff.trace(), 0.0 if aa is None else aa.trace(), si.trace()])
+    f = float(weights @ tr)
+    if ff is None:
+        tr[0] = np.nan
+    if aa is None:
+        tr[1] = np.nan
     g = -weights[2] * (si @ si) if weights[2] else np.zeros((6, 6))
     if weights[0]:
         g[:3, :3] -= weights[0] * (ff @ ff)
     if weights[1]:
         g[3:, 3:] -= weights[1] * (aa @ aa)
-    if k > 6:
-        z = np.vstack([np.eye(6), -kq.T])
-        w = z @ g @ z.T
+    if k > 6:  # Z G Z^T with Z = [I_6; -K^T]: [[G, -G K], [-K^T G, K^T G K]]
+        gk = g @ kq
+        w = np.empty((k, k))
+        w[:6, :6] = g
+        w[:6, 6:] = -gk
+        w[6:, :6] = -gk.T
+        w[6:, 6:] = kq.T @ gk
     else:
         w = g
-    return tr, float(weights @ tr), w
+    return tr, f, w
+
+
+_EYE3 = np.eye(3)
+_EYE6 = np.eye(6)
+_DGESV = None
+
+
+def _solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a^-1 b by LAPACK gesv, the routine of numpy.linalg.solve / inv (the same numbers) without numpy.linalg's
+    per-call wrapping, which costs several times the 6 x 6 solve itself. Singular a: numpy.linalg.LinAlgError."""
+    global _DGESV
+    if _DGESV is None:  # imported on first use: the CLI's start-up never pays for scipy.linalg
+        from scipy.linalg.lapack import dgesv as _DGESV
+    _, _, x, info = _DGESV(a, b)
+    if info > 0:
+        raise np.linalg.LinAlgError("Singular matrix")
+    if info < 0:  # pragma: no cover - a malformed argument
+        raise ValueError(f"dgesv: illegal argument {-info}")
+    return x
 
 
 def index_traces(s) -> dict[str, Any]:
