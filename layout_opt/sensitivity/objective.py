@@ -13,7 +13,7 @@ import numpy as np
 from ..model import MODELS, kernel
 from .error_model import _EPS_FRAME, _cos_sinc, draw_installation
 
-__all__ = ["sensitivity_function", "sensitivity_objective"]
+__all__ = ["sensitivity_function", "sensitivity_objective", "saa_plan", "saa_remainder"]
 
 
 def _sx_cross(a, b):
@@ -33,6 +33,102 @@ def _sx_frame(r, u):
     ok = ca.logic_and(nc > _EPS_FRAME * nr, nc > 0)
     t1 = ca.if_else(ok, c / ca.if_else(ok, nc, 1.0), cf / ca.sqrt(ca.sumsqr(cf)))
     return t1, _sx_cross(u, t1)
+
+
+def saa_plan(n: int, size: float, setup):
+    """The SAA sample size K of a setup for N sensors (:func:`~layout_opt.sensitivity.saa.saa_sample_size`
+    at the deterministic :func:`~layout_opt.sensitivity.saa.pilot_layout`, capped by ``saa_samples``)."""
+    from .saa import pilot_layout, saa_sample_size
+
+    return saa_sample_size(pilot_layout(int(n), float(size)), setup)
+
+
+def _virtual_states(states):
+    """Square root C' (13, r) of the augmented moments Z' = mean_s [z; 1][z; 1]^T (eigenvalues > 1e-13 max)
+    as r virtual states: f_j = C'[0:3, j], G_j = C'[3:12, j] (column-major), bias weight C'[12, j]."""
+    zmom, zbar, _ = states.moments()
+    za = np.zeros((13, 13))
+    za[:12, :12] = zmom
+    za[:12, 12] = za[12, :12] = zbar
+    za[12, 12] = 1.0
+    lam, vec = np.linalg.eigh(za)
+    keep = lam > 1e-13 * lam.max()
+    return vec[:, keep] * np.sqrt(lam[keep])
+
+
+def _saa_coefficients(inst, i: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per-draw coefficients (K, 12) of sensor i on W_i's rows (m, l) = (t_m, [1, dr]) for the exact
+    reading error minus the first-order one (Cd) and for their sum (Cs), bias excluded.
+
+    exact - nominal: (1 + k)(c [1, dr] . W_0 + s alpha [1, dr] . W_1 + s beta [1, dr] . W_2) - W_0[1];
+    first order: k W_0[1] + dr . W_0[dr] + alpha W_1[1] + beta W_2[1].
+    """
+    al, be = inst.angles[:, i, 0], inst.angles[:, i, 1]
+    dr = inst.position[:, i, :]
+    kap = inst.scale[:, i]
+    c, s = _cos_sinc(al**2 + be**2)
+    one_dr = np.concatenate([np.ones((inst.samples, 1)), dr], axis=1)  # (K, 4)
+    ex = (1.0 + kap)[:, None] * np.concatenate([c[:, None] * one_dr, (s * al)[:, None] * one_dr,
+                                                 (s * be)[:, None] * one_dr], axis=1)
+    ex[:, 0] -= 1.0
+    fo = np.zeros((inst.samples, 12))
+    fo[:, 0] = kap
+    fo[:, 1:4] = dr
+    fo[:, 4] = al
+    fo[:, 8] = be
+    return ex - fo, ex + fo
+
+
+def saa_remainder(rs, us, d6, lmat, states, inst):
+    """The Monte-Carlo remainder (1/K) sum_k mean_s (|e_k|^2 - |e1_k|^2), linear and angular, in SX.
+
+    Exact algebra (as :class:`~layout_opt.sensitivity.montecarlo._MCKernel`, here on r virtual states
+    of :func:`_virtual_states`): sensor i's reading error in draw k is Coef_ki . W_i with the design
+    part W_i (12, r), rows (t_m . (f_j + G_j r_i), G_j^T t_m), t_0 = u_i, (t_1, t_2) its tangent frame,
+    and numeric per-draw coefficients (:func:`_saa_coefficients`). With Y_k = D6 dA_k (6, r) and
+    L' = [L, 0] C' the misspecification, |e_k|^2 - |e1_k|^2 = (Y_k - Y1_k) . (2 L' + Y_k + Y1_k).
+
+    Parameters
+    ----------
+    rs, us : list of N casadi.SX (3, 1)
+        Positions [m] and unit axes.
+    d6 : casadi.SX (6, N)
+        Physical decoder rows (f [m/s^2], alpha [rad/s^2]).
+    lmat : casadi.SX (6, 12)
+        Misspecification map L = D6 R - E.
+    states : MotionStates
+    inst : Installation
+        The K fixed draws.
+
+    Returns
+    -------
+    (casadi.SX, casadi.SX)
+        The remainder means for |e_f|^2 [m^2/s^4] and |e_alpha|^2 [rad^2/s^4].
+    """
+    import casadi as ca
+
+    cv = _virtual_states(states)  # (13, r)
+    r = cv.shape[1]
+    k = inst.samples
+    fmat = ca.DM(cv[0:3, :])
+    gcol = [ca.DM(np.stack([cv[3:12, j].reshape(3, 3, order="F")[:, ll] for j in range(r)], axis=1))
+            for ll in range(3)]  # gcol[l][:, j] = G_j[:, l]
+    bias_w = cv[12, :]  # (r,)
+    xd, xs = [], []
+    for i, (ri, ui) in enumerate(zip(rs, us)):
+        t1, t2 = _sx_frame(ri, ui)
+        tm = ca.horzcat(ui, t1, t2).T  # (3, 3), rows t_m^T
+        sf = fmat + ri[0] * gcol[0] + ri[1] * gcol[1] + ri[2] * gcol[2]  # f_j + G_j r_i
+        wm = tm @ ca.horzcat(sf, gcol[0], gcol[1], gcol[2])  # (3, 4 r)
+        w_i = ca.vertcat(*[wm[m, ll * r:(ll + 1) * r] for m in range(3) for ll in range(4)])  # (12, r)
+        cd, cs = _saa_coefficients(inst, i)
+        bias = 2.0 * np.outer(inst.bias[:, i], bias_w)  # the bias enters e and e1 alike
+        xd.append(ca.reshape((ca.DM(cd) @ w_i).T, 1, k * r))  # index k r + j
+        xs.append(ca.reshape((ca.DM(cs) @ w_i + ca.DM(bias)).T, 1, k * r))
+    yd = d6 @ ca.vertcat(*xd)  # (6, K r)
+    ys = d6 @ ca.vertcat(*xs) + 2 * ca.repmat(ca.horzcat(lmat, ca.DM.zeros(6, 1)) @ ca.DM(cv), 1, k)
+    prod = yd * ys
+    return ca.sum1(ca.sum2(prod[0:3, :])) / k, ca.sum1(ca.sum2(prod[3:6, :])) / k
 
 
 def sensitivity_function(n: int, size: float, model: str | None, spec, *, ridge: float = 0.0):
@@ -117,50 +213,26 @@ def sensitivity_function(n: int, size: float, model: str | None, spec, *, ridge:
         return ca.horzcat(u.T, outer.T)
 
     known = model == "6"
-    if setup.method == "analytic":
-        p_rows = []
-        w = []
-        for i in range(n):
-            u, r = us[i], rs[i]
-            p_i = ca.horzcat(ca.DM.eye(3), ca.kron(r.T, ca.DM.eye(3)))  # s_i = P_i z
-            s_i = p_i @ zmom @ p_i.T  # mean_s s s^T
-            usu = u.T @ s_i @ u
-            w.append(v_t * (ca.trace(s_i) - usu) + v_r * (u.T @ gam @ u) + v_k * usu + v_b)
-            p_rows.append(reading_row(u, r, known))
-        wv = ca.vertcat(*w)
-        lmat = d6 @ ca.vertcat(*p_rows) - emat  # (6, 12) misspecification map
-        lf, la = lmat[0:3, :], lmat[3:6, :]
-        mse_l = ca.sum1(ca.sum2((d6[0:3, :] ** 2) @ wv)) + ca.trace(lf @ zmom @ lf.T)
-        mse_a = ca.sum1(ca.sum2((d6[3:6, :] ** 2) @ wv)) + ca.trace(la @ zmom @ la.T)
-    else:
-        inst = draw_installation(setup.errors, n, setup.saa_samples, setup.seed)
-        frames = [_sx_frame(rs[i], us[i]) for i in range(n)]
-        mse_l = 0
-        mse_a = 0
-        for k in range(inst.samples):
-            al, be = inst.angles[k, :, 0], inst.angles[k, :, 1]
-            cth, sth = _cos_sinc(al**2 + be**2)
-            rows, cvec = [], []
-            for i in range(n):
-                t1, t2 = frames[i]
-                ut = cth[i] * us[i] + sth[i] * (al[i] * t1 + be[i] * t2)
-                rt = rs[i] + ca.DM(inst.position[k, i])
-                row = (1.0 + inst.scale[k, i]) * ca.horzcat(ut.T, ca.vec(ut @ rt.T).T)
-                if known:  # subtract the nominal known rate terms q_i . m(w) = u^T sym(G) r
-                    row = row - ca.horzcat(ca.DM.zeros(1, 3), ca.vec((us[i] @ rs[i].T + rs[i] @ us[i].T) / 2).T)
-                rows.append(row)
-                cvec.append(inst.bias[k, i])
-            m = d6 @ ca.vertcat(*rows) - emat  # e_s = M z_s + c
-            c = d6 @ ca.DM(cvec)
-            for part, sl in ((0, slice(0, 3)), (1, slice(3, 6))):
-                mm, cc = m[sl, :], c[sl]
-                val = ca.trace(mm @ zmom @ mm.T) + 2 * cc.T @ mm @ zbar_dm + ca.sumsqr(cc)
-                if part == 0:
-                    mse_l = mse_l + val
-                else:
-                    mse_a = mse_a + val
-        mse_l = mse_l / inst.samples
-        mse_a = mse_a / inst.samples
+    p_rows = []
+    w = []
+    for i in range(n):
+        u, r = us[i], rs[i]
+        p_i = ca.horzcat(ca.DM.eye(3), ca.kron(r.T, ca.DM.eye(3)))  # s_i = P_i z
+        s_i = p_i @ zmom @ p_i.T  # mean_s s s^T
+        usu = u.T @ s_i @ u
+        w.append(v_t * (ca.trace(s_i) - usu) + v_r * (u.T @ gam @ u) + v_k * usu + v_b)
+        p_rows.append(reading_row(u, r, known))
+    wv = ca.vertcat(*w)
+    lmat = d6 @ ca.vertcat(*p_rows) - emat  # (6, 12) misspecification map
+    lf, la = lmat[0:3, :], lmat[3:6, :]
+    mse_l = ca.sum1(ca.sum2((d6[0:3, :] ** 2) @ wv)) + ca.trace(lf @ zmom @ lf.T)
+    mse_a = ca.sum1(ca.sum2((d6[3:6, :] ** 2) @ wv)) + ca.trace(la @ zmom @ la.T)
+    if setup.method == "saa":
+        plan = saa_plan(n, a, setup)
+        inst = draw_installation(setup.errors, n, plan.samples, setup.seed)
+        rem_l, rem_a = saa_remainder(rs, us, d6, lmat, setup.states, inst)
+        mse_l = mse_l + rem_l
+        mse_a = mse_a + rem_a
     return ca.Function(
         f"sensitivity_{setup.method}_m{model}", [pos, ax], [mse_l, a**2 * mse_a],
         ["positions", "axes"], ["mse_linear", "mse_angular_a2"],
