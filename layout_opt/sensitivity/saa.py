@@ -26,11 +26,12 @@ from .analytic import first_order
 from .error_model import ErrorModel, Installation, draw_installation, tangent_frame
 from .readings import _decoder6, _known_rate_terms, estimation_errors, nominal_readings
 
-__all__ = ["ControlVariateEstimate", "control_variate_estimate", "first_order_errors", "saa_sample_size",
-           "SAA_REL_SE", "SAA_MIN_SAMPLES", "SAA_PILOT"]
+__all__ = ["ControlVariateEstimate", "DesignCheck", "MCScore", "SampleSizeChoice", "control_variate_estimate",
+           "design_check", "first_order_errors", "mc_score", "pilot_layout", "saa_sample_size", "SAA_REL_SE",
+           "SAA_MIN_SAMPLES", "SAA_PILOT"]
 
 SAA_REL_SE = 2e-3  # target standard error of the remainder mean, relative to the first-order objective
-SAA_MIN_SAMPLES = 4
+SAA_MIN_SAMPLES = 8
 SAA_PILOT = 256  # pilot draws for the sample-size choice (their own stream, see saa_sample_size)
 
 
@@ -180,3 +181,62 @@ def saa_sample_size(layout: Layout, setup, *, cap: int | None = None, rel_se: fl
     k = int(min(cap, max(SAA_MIN_SAMPLES, need)))
     return SampleSizeChoice(samples=k, pilot=int(pilot), remainder_sd=sd, first_order=float(fo), rel_se=float(rel_se),
                             expected_rel_se=sd / math.sqrt(k) / fo if fo > 0 else math.inf, capped=need > cap)
+
+
+@dataclass(frozen=True)
+class MCScore:
+    """Plain Monte-Carlo of one design's weighted objective w_l |e_f|^2 + w_a a^2 |e_alpha|^2 [m^2/s^4]
+    (mean over draws and states) with its standard error, and the RMS figures of both outputs."""
+
+    score: float
+    score_se: float
+    rms_linear: float
+    rms_angular: float
+    samples: int
+    seed: int
+
+
+def mc_score(layout: Layout, setup, *, samples: int = 4000, seed: int = 0, chunk: int = 250) -> MCScore:
+    """The weighted objective of ``layout`` by plain Monte-Carlo (exact readings, ``samples`` draws of
+    :func:`draw_installation` from ``seed`` in blocks of ``chunk``), standard error from the per-draw values."""
+    wl, wa = setup.weights
+    a2 = float(layout.size) ** 2
+    gen = np.random.default_rng(int(seed))
+    vals, lin, ang = [], [], []
+    done = 0
+    while done < samples:
+        m = min(chunk, samples - done)
+        inst = draw_installation(setup.errors, layout.n, m, gen)
+        e = estimation_errors(layout, setup.model, inst, setup.states)  # (m, S, 6)
+        el = np.sum(e[..., 0:3] ** 2, axis=2).mean(axis=1)
+        ea = np.sum(e[..., 3:6] ** 2, axis=2).mean(axis=1)
+        lin.append(el)
+        ang.append(ea)
+        vals.append(wl * el + wa * a2 * ea)
+        done += m
+    v = np.concatenate(vals)
+    return MCScore(score=float(v.mean()), score_se=float(v.std(ddof=1) / math.sqrt(v.size)),
+                   rms_linear=math.sqrt(float(np.concatenate(lin).mean())),
+                   rms_angular=math.sqrt(float(np.concatenate(ang).mean())), samples=int(samples), seed=int(seed))
+
+
+@dataclass(frozen=True)
+class DesignCheck:
+    """``candidate`` against ``reference`` under the same plain Monte-Carlo (same draws for both):
+    passed iff candidate.score <= reference.score + reference.score_se (within one standard error)."""
+
+    candidate: MCScore
+    reference: MCScore
+    passed: bool
+
+    @property
+    def excess_in_se(self) -> float:
+        """(candidate - reference) / reference.score_se (<= 1 passes)."""
+        return (self.candidate.score - self.reference.score) / self.reference.score_se
+
+
+def design_check(candidate: Layout, reference: Layout, setup, *, samples: int = 4000, seed: int = 0) -> DesignCheck:
+    """Score both designs by :func:`mc_score` on the same ``samples`` draws from ``seed`` and compare."""
+    c = mc_score(candidate, setup, samples=samples, seed=seed)
+    r = mc_score(reference, setup, samples=samples, seed=seed)
+    return DesignCheck(candidate=c, reference=r, passed=bool(c.score <= r.score + r.score_se))
