@@ -27,7 +27,8 @@ TINY = {"indices": {"repeats": 1, "min_batch_s": 0.0}, "optimizer": {"repeats": 
         "sweep": {"max_problems": 2}, "mc": {"repeats": 1},
         "redundancy": {"stride": 500, "repeats": 1, "reports": False},
         "default_solver": {"starts": {"n12": 2, "n96": 1}},
-        "scale": {"solve_n": 192, "index_n": 192}, "startup": {"repeats": 1, "sweep_problems": 2}}
+        "scale": {"solve_n": 192, "index_n": 192}, "startup": {"repeats": 1, "sweep_problems": 2},
+        "saa": {"starts": 2, "check_samples": 500}}
 
 
 def _central_grad(f, x, h=1e-6):

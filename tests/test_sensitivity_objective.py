@@ -101,17 +101,23 @@ def test_gradient_matches_central_differences(method):
 
 
 @pytest.mark.parametrize("model", ["6", "9"])
-def test_saa_objective_equals_the_sample_mean_on_the_same_draws(model):
+def test_saa_objective_equals_the_control_variate_estimate_on_the_same_draws(model):
     from layout_opt.sensitivity import sensitivity_function
+    from layout_opt.sensitivity.objective import saa_plan
+    from layout_opt.sensitivity.saa import control_variate_estimate
 
     setup = SensitivitySetup(ERR, STATES, model=model, method="saa", saa_samples=10, seed=9)
     f = sensitivity_function(12, 0.035, None, setup)
-    inst = draw_installation(ERR, 12, 10, 9)  # common random numbers: the same seed, the same draws
+    k = saa_plan(12, 0.035, setup).samples
+    inst = draw_installation(ERR, 12, k, 9)  # common random numbers: the same seed, the same draws
     for lay in (PAPER, _perturbed(WANG, 6)):
+        cv = control_variate_estimate(lay, model, ERR, STATES, samples=k, inst=inst)  # numpy, per-state loop
         e = estimation_errors(lay, model, inst, STATES)
+        plain = float(np.mean(np.sum(e[..., :3] ** 2, axis=-1)))
+        assert cv.plain_linear == pytest.approx(plain, rel=1e-12)
         lin, ang = (float(x) for x in f(lay.positions, lay.axes))
-        assert lin == pytest.approx(float(np.mean(np.sum(e[..., :3] ** 2, axis=-1))), rel=1e-9)
-        assert ang == pytest.approx(float(np.mean(np.sum(e[..., 3:] ** 2, axis=-1))) * 0.035**2, rel=1e-9)
+        assert lin == pytest.approx(cv.mse_linear, rel=1e-9)
+        assert ang == pytest.approx(cv.mse_angular * 0.035**2, rel=1e-9)
 
 
 def test_saa_is_deterministic_and_approaches_the_analytic_value():

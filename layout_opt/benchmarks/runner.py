@@ -17,6 +17,8 @@ Items (the issue's numbering):
    gradient at N = 768 on the optimiser's path)
 9. ``startup``   :func:`layout_opt.benchmarks.startup.run_startup_benchmark` (CLI start-up CPU, the 12-problem
    sweep inline vs 2 workers and the automatic choice)
+10. ``saa``      :func:`layout_opt.benchmarks.saa.run_saa_benchmark` (the Monte-Carlo sensitivity objective
+   against the analytic one: time ratio, solver errors, a 4000-draw Monte-Carlo check of both designs)
 
 The object holds flat, stable figure names at the top level (``FIGURES`` lists them with their
 meaning; later versions compare with them), the machine (cores, CPU model, memory, library versions,
@@ -327,6 +329,43 @@ _FIGURES = {"indices": _index_figures, "optimizer": _optimizer_figures, "sweep":
             "startup": _startup_figures}
 
 
+# -- item 10: the Monte-Carlo (SAA) sensitivity objective against the analytic one (issue 14 item 4) --------
+def _saa_figures(r: dict) -> dict:
+    from .saa import FIGURE_KEYS
+
+    return {k: r[k] for k in FIGURE_KEYS}
+
+
+def _saa_figure_names() -> list[str]:
+    from .saa import FIGURE_KEYS
+
+    return list(FIGURE_KEYS)
+
+
+def _saa_lines(d: dict) -> list[str]:
+    """Item 10 of the table."""
+    item = d["items"].get("saa")
+    if not item:
+        return []
+    c = item["check"]
+    return ["", f"10. SAA sensitivity objective ({item['problem']}; {item['starts']} starts, best of "
+                f"{item['repeats']}): saa {_fmt(d['saa_time_s'])} s vs analytic {_fmt(d['saa_analytic_time_s'])} s "
+                f"= {_fmt(d['saa_time_ratio_vs_analytic'])}x (target <= 3), solver errors {d['saa_solver_errors']}, "
+                f"K = {d['saa_samples']} draws (expected relative SE {_fmt(d['saa_expected_rel_se'])})",
+            f"    {c['samples']}-draw Monte-Carlo check: saa design {_fmt(c['saa_score'], '.5g')} +- "
+            f"{_fmt(c['saa_score_se'])}, analytic design {_fmt(c['analytic_score'], '.5g')} +- "
+            f"{_fmt(c['analytic_score_se'])} m^2/s^4 ({_fmt(d['saa_check_excess_in_se'], '.2f')} SE): within one SE "
+            f"{_fmt(d['saa_design_mc_check'])}; RMS p''+g {_fmt(c['saa_rms_linear'], '.4g')} vs "
+            f"{_fmt(c['analytic_rms_linear'], '.4g')} m/s^2, w' {_fmt(c['saa_rms_angular'], '.4g')} vs "
+            f"{_fmt(c['analytic_rms_angular'], '.4g')} rad/s^2"]
+
+
+ITEMS = ITEMS + ("saa",)
+_TARGETS["saa"] = ("layout_opt.benchmarks.saa:run_saa_benchmark", "layout_opt.benchmarks.saa:memory_probe")
+_FIGURES["saa"] = _saa_figures
+# -- end of item 10 ------------------------------------------------------------------------------------------
+
+
 def _memory_figures(item: str, mem: dict) -> dict:
     return {f"memory_rss_peak_mib_{item}": mem["rss_peak_mib"], f"memory_rss_item_mib_{item}": mem["rss_item_mib"],
             f"memory_children_rss_peak_mib_{item}": mem["children_rss_peak_mib"],
@@ -353,6 +392,7 @@ def figure_names() -> list[str]:
     names += list(_REDUNDANCY_KEYS) + ["redundancy_agree", "redundancy_patterns"]
     names += _default_solver_names()
     names += list(_SCALE_KEYS) + list(_INDEX_GRAD_KEYS) + list(_STARTUP_KEYS)
+    names += _saa_figure_names()
     for item in ITEMS:
         names += list(_memory_figures(item, {"rss_peak_mib": 0, "rss_item_mib": 0, "children_rss_peak_mib": 0,
                                              "tracemalloc_peak_mib": 0}))
@@ -541,6 +581,7 @@ def render_table(d: dict) -> str:
     lines.append(f"   sweep of {sw['problems']} small problems ({sw['starts_per_problem']} starts): inline "
                  f"{_fmt(d['sweep_small12_inline_s'])} s, 2 workers {_fmt(d['sweep_small12_2_workers_s'])} s; "
                  f"auto chose {d['sweep_small12_auto_choice']} ({sw['auto_execution']})")
+    lines += _saa_lines(d)
     return "\n".join(lines) + "\n"
 
 
