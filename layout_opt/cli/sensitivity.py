@@ -117,9 +117,15 @@ def _objective_term(layout, model: str, setup) -> dict:
     f = sensitivity_objective(layout.n, layout.size, model, setup)
     value = float(np.asarray(f(layout.positions, layout.axes)).item())
     wl, wa = setup.weights
-    return {"value": math.sqrt(max(value, 0.0)), "squared": value, "unit": "m/s^2", "method": setup.method,
-            "saa_samples": setup.saa_samples if setup.method == "saa" else None, "weights": {"linear": wl,
-            "angular": wa}, "model": model}
+    out = {"value": math.sqrt(max(value, 0.0)), "squared": value, "unit": "m/s^2", "method": setup.method,
+           "saa_samples": None, "weights": {"linear": wl, "angular": wa}, "model": model}
+    if setup.method == "saa":  # the K the objective used (chosen from the pilot's standard error) and why
+        from ..sensitivity.objective import saa_plan
+
+        plan = saa_plan(layout.n, layout.size, setup)
+        out |= {"saa_samples": plan.samples, "saa_samples_max": setup.saa_samples,
+                "saa_expected_rel_se": plan.expected_rel_se, "saa_pilot_samples": plan.pilot}
+    return out
 
 
 def _table(d: dict) -> str:
@@ -145,7 +151,8 @@ def _table(d: dict) -> str:
         unit = "[m/s^2]" if k.startswith("f") else "[rad/s^2]"
         lines.append(f"{k + '  ' + unit:<22}{c['rms']:>18.5g}{'':>12}{c['first_order_rms']:>14.5g}")
     t = d["objective_term"]
-    how = "first order" if t["method"] == "analytic" else f"sample average over {t['saa_samples']} fixed draws"
+    how = ("first order" if t["method"] == "analytic" else
+           f"first order + sample average of the remainder over {t['saa_samples']} fixed draws")
     lines += ["", f"objective term 'sensitivity' (what optimize and pareto minimise): sqrt({t['weights']['linear']:g} "
               f"E|e_f|^2 + {t['weights']['angular']:g} a^2 E|e_w'|^2) = {t['value']:.5g} m/s^2 ({how}, model "
               f"{t['model']})"]

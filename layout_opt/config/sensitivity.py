@@ -18,8 +18,8 @@
         - sinusoid: {frequency: 1.0, linear_amplitude: [0.1, 0.5, 0.2],
                      angular_acceleration_amplitude: [10, 5, 5], steps: 100}
       objective:                 # how the optimiser uses it (layout_opt.sensitivity.sensitivity_function)
-        method: analytic         # analytic (first order) | saa (sample average, fixed samples)
-        saa_samples: 64
+        method: analytic         # analytic (first order) | saa (first order + sample average of the remainder)
+        saa_samples: 64          # saa: at most this many fixed draws (K chosen from a pilot's standard error)
         weights: {linear: 1.0, angular: 1.0}   # w_l E|e_f|^2 + w_a a^2 E|e_alpha|^2
 
 Only this section is read (:func:`load_sensitivity_section`); other keys of the file are left to the

@@ -163,9 +163,10 @@ def sensitivity_function(n: int, size: float, model: str | None, spec, *, ridge:
 
     method "analytic": the first-order closed form with state moments Z, Gamma (module docstring),
     including the misspecification bias tr(L Z L^T), L = D6 (R - K) - E.
-    method "saa": the exact perturbed readings for ``saa_samples`` fixed draws (common random numbers
-    from ``seed``, drawn as :func:`draw_installation`), e_s = M z_s + c, averaged in closed form over
-    the states: mean_s |e|^2 = tr(M Z M^T) + 2 c^T M z_bar + |c|^2.
+    method "saa": the analytic value plus the Monte-Carlo remainder (1/K) sum_k mean_s (|e_k|^2 - |e1_k|^2)
+    of the exact errors over their first-order predictions (the first order as a control variate,
+    :func:`saa_remainder`) on K fixed draws (common random numbers from ``seed``, drawn as
+    :func:`draw_installation`); K from :func:`saa_plan` (standard error of a pilot, at most ``saa_samples``).
     """
     import casadi as ca
 

@@ -23,9 +23,10 @@ class SensitivitySetup:
     model : str
         Decoding model.
     method : {"analytic", "saa"}
-        First-order closed form, or a sample-average approximation over ``saa_samples`` fixed draws
-        (common random numbers from ``seed``: deterministic and smooth).
+        First-order closed form, or first order + a sample-average approximation of the remainder
+        over K fixed draws (common random numbers from ``seed``: deterministic and smooth).
     saa_samples : int
+        Upper bound of K (K itself is chosen from a pilot's standard error, objective.saa_plan).
     seed : int
     weights : (float, float)
         (w_linear, w_angular) of the scalar objective w_l mse_linear + w_a a^2 mse_angular.
