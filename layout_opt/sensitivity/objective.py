@@ -58,7 +58,8 @@ def _virtual_states(states):
 
 def _saa_coefficients(inst, i: int) -> tuple[np.ndarray, np.ndarray]:
     """Per-draw coefficients (K, 12) of sensor i on W_i's rows (m, l) = (t_m, [1, dr]) for the exact
-    reading error minus the first-order one (Cd) and for their sum (Cs), bias excluded.
+    reading error minus the first-order one (Cd) and for the first-order one (C1, 6 non-zero columns),
+    bias excluded.
 
     exact - nominal: (1 + k)(c [1, dr] . W_0 + s alpha [1, dr] . W_1 + s beta [1, dr] . W_2) - W_0[1];
     first order: k W_0[1] + dr . W_0[dr] + alpha W_1[1] + beta W_2[1].
@@ -76,7 +77,7 @@ def _saa_coefficients(inst, i: int) -> tuple[np.ndarray, np.ndarray]:
     fo[:, 1:4] = dr
     fo[:, 4] = al
     fo[:, 8] = be
-    return ex - fo, ex + fo
+    return ex - fo, fo
 
 
 def saa_remainder(rs, us, d6, lmat, states, inst):
@@ -86,7 +87,7 @@ def saa_remainder(rs, us, d6, lmat, states, inst):
     of :func:`_virtual_states`): sensor i's reading error in draw k is Coef_ki . W_i with the design
     part W_i (12, r), rows (t_m . (f_j + G_j r_i), G_j^T t_m), t_0 = u_i, (t_1, t_2) its tangent frame,
     and numeric per-draw coefficients (:func:`_saa_coefficients`). With Y_k = D6 dA_k (6, r) and
-    L' = [L, 0] C' the misspecification, |e_k|^2 - |e1_k|^2 = (Y_k - Y1_k) . (2 L' + Y_k + Y1_k).
+    L' = [L, 0] C' the misspecification, |e_k|^2 - |e1_k|^2 = (Y_k - Y1_k) . (2 L' + 2 Y1_k + (Y_k - Y1_k)).
 
     Parameters
     ----------
@@ -114,19 +115,22 @@ def saa_remainder(rs, us, d6, lmat, states, inst):
     gcol = [ca.DM(np.stack([cv[3:12, j].reshape(3, 3, order="F")[:, ll] for j in range(r)], axis=1))
             for ll in range(3)]  # gcol[l][:, j] = G_j[:, l]
     bias_w = cv[12, :]  # (r,)
-    xd, xs = [], []
+    xd, x1 = [], []
     for i, (ri, ui) in enumerate(zip(rs, us)):
         t1, t2 = _sx_frame(ri, ui)
         tm = ca.horzcat(ui, t1, t2).T  # (3, 3), rows t_m^T
         sf = fmat + ri[0] * gcol[0] + ri[1] * gcol[1] + ri[2] * gcol[2]  # f_j + G_j r_i
         wm = tm @ ca.horzcat(sf, gcol[0], gcol[1], gcol[2])  # (3, 4 r)
         w_i = ca.vertcat(*[wm[m, ll * r:(ll + 1) * r] for m in range(3) for ll in range(4)])  # (12, r)
-        cd, cs = _saa_coefficients(inst, i)
-        bias = 2.0 * np.outer(inst.bias[:, i], bias_w)  # the bias enters e and e1 alike
+        cd, c1 = _saa_coefficients(inst, i)
+        a1 = ca.sparsify(ca.DM(c1)) @ w_i  # structural zeros: no work for the six zero columns
+        if np.any(inst.bias[:, i]):
+            a1 = a1 + ca.DM(np.outer(inst.bias[:, i], bias_w))  # the bias enters e and e1 alike
         xd.append(ca.reshape((ca.DM(cd) @ w_i).T, 1, k * r))  # index k r + j
-        xs.append(ca.reshape((ca.DM(cs) @ w_i + ca.DM(bias)).T, 1, k * r))
-    yd = d6 @ ca.vertcat(*xd)  # (6, K r)
-    ys = d6 @ ca.vertcat(*xs) + 2 * ca.repmat(ca.horzcat(lmat, ca.DM.zeros(6, 1)) @ ca.DM(cv), 1, k)
+        x1.append(ca.reshape(a1.T, 1, k * r))
+    yd = d6 @ ca.vertcat(*xd)  # (6, K r): e_k - e1_k
+    # e_k + e1_k = 2 e1_k + (e_k - e1_k), e1_k = L' + D6 dA1_k
+    ys = 2 * (d6 @ ca.vertcat(*x1)) + yd + 2 * ca.repmat(ca.horzcat(lmat, ca.DM.zeros(6, 1)) @ ca.DM(cv), 1, k)
     prod = yd * ys
     return ca.sum1(ca.sum2(prod[0:3, :])) / k, ca.sum1(ca.sum2(prod[3:6, :])) / k
 
