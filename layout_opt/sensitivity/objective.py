@@ -116,7 +116,7 @@ def saa_remainder(rs, us, d6, lmat, states, inst):
             for ll in range(3)]  # gcol[l][:, j] = G_j[:, l]
     bias_w = cv[12, :]  # (r,)
     xd, x1 = [], []
-    for i, (ri, ui) in enumerate(zip(rs, us)):
+    for i, (ri, ui) in enumerate(zip(rs, us, strict=True)):
         t1, t2 = _sx_frame(ri, ui)
         tm = ca.horzcat(ui, t1, t2).T  # (3, 3), rows t_m^T
         sf = fmat + ri[0] * gcol[0] + ri[1] * gcol[1] + ri[2] * gcol[2]  # f_j + G_j r_i
@@ -185,7 +185,6 @@ def sensitivity_function(n: int, size: float, model: str | None, spec, *, ridge:
         raise ValueError(f"model {model} needs at least {6 + n_nuis} accelerometers, got {n}")
     zmom, zbar, gam = setup.states.moments()
     zmom = ca.DM(zmom)
-    zbar_dm = ca.DM(zbar)
     gam = ca.DM(gam)
     v_r, v_t, v_k, v_b = setup.errors.variances()
 
