@@ -10,8 +10,8 @@ import pytest
 
 from layout_opt.cli.main import main
 from layout_opt.config.common import MAX_DESIGN_N, MAX_DESIGN_N_LINEAR, check_design_size
-from layout_opt.errors import InputError
 from layout_opt.config.problem import problem_from_mapping
+from layout_opt.errors import InputError
 
 BASE = {"name": "big", "size": 0.035, "mount": "sphere", "units": "triaxial", "axes": "free", "model": "6",
         "objective": "gdop"}
