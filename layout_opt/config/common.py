@@ -293,8 +293,8 @@ def check_design_size(n: int, *, command: str, file: str | None = None, key: str
                          file=file, key=key)
     raise InputError(f"N = {n} accelerometers: {command} supports at most N = {MAX_DESIGN_N} (one solver start "
                      f"costs about {_T_START_REF:g} s at N = {_N_REF} and grows about as N^3: an estimated {when} "
-                     "per start here; a sphere problem of index terms without constraint rows, under solver auto, takes the "
-                     f"linear-cost path up to N = {MAX_DESIGN_N_LINEAR})", file=file, key=key)
+                     "per start here; a sphere problem of index terms without constraint rows, under solver auto, "
+                     f"takes the linear-cost path up to N = {MAX_DESIGN_N_LINEAR})", file=file, key=key)
 
 
 def finite_float(value: Any) -> float | None:
