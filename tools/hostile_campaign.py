@@ -848,6 +848,14 @@ def build(s: Scratch, rng: random.Random, quick: bool) -> list[Case]:
         add(Case("large_n", f"optimize N = {n}", ["optimize", str(p), "--out", str(s.path("o")), "--quiet"],
                  codes=(0, 2), timeout=60, mem=3 * GB, err=None,
                  check=lambda r: None if r.returncode == 0 or re.search(r"\d", r.stderr) else "no size named"))
+    # the linear-cost path (solver auto on a sphere without constraint rows: LBFGS on the mapped build) runs
+    for n, code in ((2001, 0), (10002, 2)):
+        p = s.file(f"big-auto-{n}.yaml", SMALL_PROBLEM.format(name=f"bigauto{n}", starts=1).replace("n: 6", f"n: {n}")
+                   .replace("units: dual", "units: triaxial").replace("axes: tangent", "axes: free")
+                   .replace('name: "nlopt:LD_SLSQP", ', ""))
+        add(Case("large_n", f"optimize N = {n} (solver auto, linear-cost path)",
+                 ["optimize", str(p), "--out", str(s.path("o")), "--quiet"], codes=(code,), timeout=60, mem=3 * GB,
+                 err=None if code == 0 else r"at most N = 10000 on its linear-cost path"))
     p = s.file("big-ipopt-2000.yaml", with_key(PROBLEM_TEXT, "n", "2000").replace("units: dual", "units: single"))
     add(Case("large_n", "optimize N = 2000 (IPOPT)", ["optimize", str(p), "--out", str(s.path("o")), "--quiet"],
              codes=(0, 2), timeout=60, mem=3 * GB))
