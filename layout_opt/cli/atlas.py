@@ -141,11 +141,15 @@ def write_atlas(out: Path, result, *, force: bool = False) -> None:
             if r.layout is not None:
                 atomic_write_text(tmp / layout_path(r), dump_yaml(r.layout))
                 exports_beside(tmp / layout_path(r), r.model)  # CSV, .mat, JSON, placement, HTML beside it
+        # what a is, per family, as the mount states it (e.g. "a = 35 mm: the sphere radius")
+        norms: dict[str, str] = {}
+        for cell in result.spec.cells:
+            norms.setdefault(cell.family, cell.problem.mounting.drawing().normalisation)
         fams: dict[str, list] = {}
         for row in rows:
             fams.setdefault(row["family"], []).append(row)
         for fam, frows in fams.items():
-            save_figure(family_figure(fam, frows), tmp / "figures" / f"{fam}.png")
+            save_figure(family_figure(fam, frows, normalisation=norms.get(fam, "")), tmp / "figures" / f"{fam}.png")
         if rows:
             save_figure(overview_figure(rows), tmp / "figures" / "overview.png")
         if readme is not None:

@@ -26,14 +26,16 @@ def _legend_right(ax, **kw) -> None:
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, frameon=False, **kw)
 
 
-def family_figure(family: str, rows: list[dict]) -> Figure:
+def family_figure(family: str, rows: list[dict], *, normalisation: str = "") -> Figure:
     """Three panels over N, legends beside them.
 
     Top: best value (UB) - filled where certified, hollow where open - the proven band [LB, UB] shaded, the
     closed-form bound dashed. Middle: UB and LB above the closed form, in percent of it. Bottom: the
     remaining gap 100 (UB - LB) / LB on a log scale (certified cells, gap <= 1e-6, on the floor line).
 
-    ``rows`` are the family's :func:`layout_opt.atlas.report.table_rows`.
+    ``rows`` are the family's :func:`layout_opt.atlas.report.table_rows`; ``normalisation`` says what the
+    length a of the indices is (the mount's :attr:`~layout_opt.geometry.registry.MountDrawing.normalisation`),
+    shown under the title.
     """
     rows = sorted(rows, key=lambda r: r["n"])
     n = np.array([r["n"] for r in rows])
@@ -51,7 +53,8 @@ def family_figure(family: str, rows: list[dict]) -> Figure:
     ax.scatter(n[cert], ub[cert], color="C0", s=36, zorder=3, label="UB, certified\n(UB - LB <= 1e-6)")
     ax.scatter(n[~cert], ub[~cert], facecolors="white", edgecolors="C0", s=36, zorder=3, label="UB, open")
     ax.set_ylabel("GDOP (effective,\nlengths / a)")
-    ax.set_title(f"{family}: {r0['mount']}, {r0['units']} units, {r0['axes']} axes, model {r0['model']}", fontsize=10)
+    title = f"{family}: {r0['mount']}, {r0['units']} units, {r0['axes']} axes, model {r0['model']}"
+    ax.set_title(title + (f"\n{normalisation}" if normalisation else ""), fontsize=10)
     ax.grid(True, alpha=0.3)
     _legend_right(ax)
 

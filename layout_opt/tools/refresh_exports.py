@@ -41,11 +41,17 @@ def export_model(path: Path) -> str | None:
     """The decoding model the writing command passes for the layout file ``path``.
 
     ``optimize``: None (the layout records the problem's ``design_model``); ``pareto``: the problem's
-    model in ``front.json``; ``sweep``: the row's model in ``sweep.json``; otherwise None.
+    model in ``front.json``; ``sweep``: the row's model in ``sweep.json``; ``atlas``: the cell's model in
+    ``atlas.json``; otherwise None.
     """
     root = result_root(path)
     if (root / "front.json").is_file():
         return str(json.loads((root / "front.json").read_text())["problem"]["model"])
+    if (root / "atlas.json").is_file():  # ``atlas``: the cell's model
+        cells = {Path(c["layout_file"]).stem: c for c in json.loads((root / "atlas.json").read_text())["cells"]
+                 if c.get("layout_file")}
+        if path.stem in cells:
+            return str(cells[path.stem]["model"])
     if (root / "sweep.json").is_file():
         rows = {r["name"]: r for r in json.loads((root / "sweep.json").read_text())["rows"]}
         if path.stem in rows:
