@@ -144,7 +144,8 @@ def write_atlas(out: Path, result, *, force: bool = False) -> None:
         # what a is, per family, as the mount states it (e.g. "a = 35 mm: the sphere radius")
         norms: dict[str, str] = {}
         for cell in result.spec.cells:
-            norms.setdefault(cell.family, cell.problem.mounting.drawing().normalisation)
+            if cell.family not in norms:  # one drawing per family, not per cell
+                norms[cell.family] = cell.problem.mounting.drawing().normalisation
         fams: dict[str, list] = {}
         for row in rows:
             fams.setdefault(row["family"], []).append(row)
