@@ -66,11 +66,12 @@ def test_label_placement_never_fails_when_the_panel_is_full():
 
     from layout_opt.plots.labels import place_labels
 
+    # 100 labels at one point of a 1.5-inch panel: every ring, inside and outside the axes, is taken (the
+    # placer before its last resort raised TypeError here, as it did on the N = 2001 layout figure)
     fig, ax = plt.subplots(figsize=(1.5, 1.5))
-    rng = np.random.default_rng(0)
-    pts = rng.uniform(-1, 1, (60, 2))
+    pts = np.zeros((100, 2))
     ax.set_xlim(-1, 1)
     ax.set_ylim(-1, 1)
-    arts = place_labels(ax, pts, [f"A{k}-A{k + 2}" for k in range(60)], fontsize=7)
-    assert len(arts) == 60
+    arts = place_labels(ax, pts, [f"A{k}-A{k + 2}" for k in range(100)], fontsize=7)
+    assert len(arts) == 100
     plt.close(fig)
