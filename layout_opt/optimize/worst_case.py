@@ -228,7 +228,7 @@ def refine_worst_case(problem, result, *, solver: str = "ipopt", options: dict |
     """
     from ..optimize import check_options, get_solver
     from ..optimize.multistart import piece_point
-    from ..optimize.solvers import FEAS_TOL
+    from ..optimize.solvers import is_feasible
 
     if not crb_terms_of(problem):
         raise ValueError(f"problem {problem.name} has no CRB worst-case term (crb_worst, crb_f_alpha_worst)")
@@ -260,7 +260,7 @@ def refine_worst_case(problem, result, *, solver: str = "ipopt", options: dict |
         layout = piece.param.layout(theta)
         checks = check_terms(cur, layout)
         pt = piece_point(cur, piece, theta)
-        feasible = pt["max_violation"] <= FEAS_TOL
+        feasible = is_feasible(cur.compile(piece), pt["theta"])  # the one (scaled) feasibility rule
         objective = pt["objective"] if feasible else math.inf
         rounds.append(ExchangeRound(index=k, checks=checks, objective=float(objective), status=status,
                                     message=message, iterations=int(iters), time_s=time.perf_counter() - t_round))
@@ -404,6 +404,7 @@ def refined_result(result, ex: ExchangeResult, *, n_grid: int = RECHECK_DIRECTIO
     """
     from ..optimize import NUISANCE_RCOND, _facts, certificate_holds
     from ..optimize.multistart import piece_point
+    from ..optimize.solvers import is_feasible
 
     prob = result.problem
     piece = _piece(ex.problem, ex.piece)
@@ -415,7 +416,8 @@ def refined_result(result, ex: ExchangeResult, *, n_grid: int = RECHECK_DIRECTIO
     indices = dict(pt["indices"])
     for c in checks:
         indices[c.term] = c.true
-    objective = prob.value_of(indices) if pt["max_violation"] <= _feas_tol() else math.inf
+    feasible = is_feasible(ex.problem.compile(piece), pt["theta"])  # the one (scaled) feasibility rule
+    objective = prob.value_of(indices) if feasible else math.inf
     last = next(r for r in ex.rounds if r.checks is ex.checks)  # the round the loop returned
     best = dataclasses.replace(
         result.best, status=last.status, message=f"exchange loop: {ex.message} (multi-start: {result.best.message})",
@@ -454,8 +456,3 @@ def refined_result(result, ex: ExchangeResult, *, n_grid: int = RECHECK_DIRECTIO
                               time_s=result.time_s + ex.time_s)
     return out, report
 
-
-def _feas_tol() -> float:
-    from ..optimize.solvers import FEAS_TOL
-
-    return FEAS_TOL
