@@ -11,6 +11,7 @@ nothing and exits 1 listing the stale or missing exports.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import sys
 from pathlib import Path
@@ -46,17 +47,26 @@ def export_model(path: Path) -> str | None:
     """
     root = result_root(path)
     if (root / "front.json").is_file():
-        return str(json.loads((root / "front.json").read_text())["problem"]["model"])
+        return str(_read_json(root / "front.json")["problem"]["model"])
     if (root / "atlas.json").is_file():  # ``atlas``: the cell's model
-        cells = {Path(c["layout_file"]).stem: c for c in json.loads((root / "atlas.json").read_text())["cells"]
-                 if c.get("layout_file")}
-        if path.stem in cells:
-            return str(cells[path.stem]["model"])
+        for c in _read_json(root / "atlas.json")["cells"]:
+            if c.get("layout_file") and Path(c["layout_file"]).stem == path.stem:
+                return str(c["model"])
     if (root / "sweep.json").is_file():
-        rows = {r["name"]: r for r in json.loads((root / "sweep.json").read_text())["rows"]}
-        if path.stem in rows:
-            return str(rows[path.stem]["model"])
+        for r in _read_json(root / "sweep.json")["rows"]:
+            if r["name"] == path.stem:
+                return str(r["model"])
     return None
+
+
+def _read_json(path: Path):
+    """``path`` parsed, once per version of the file (a directory's 222 layouts share one atlas.json)."""
+    return _parsed(path, path.stat().st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=16)
+def _parsed(path: Path, mtime_ns: int):
+    return json.loads(path.read_text())
 
 
 def result_directories(roots: list[Path]) -> list[Path]:
